@@ -1,0 +1,9 @@
+//! Tactile tool manipulation (Shirai et al., MERL TR2023-043) in Rust.
+//!
+//! Layers: [`params`] (physical constants) → [`mechanics`] (per-knot rows of
+//! (1)-(4) with hand-coded derivatives) → [`scenario`] (TOML scenarios and the
+//! catalogue) → problems (trajectory optimisation, later MPC and estimator).
+
+pub mod mechanics;
+pub mod params;
+pub mod scenario;

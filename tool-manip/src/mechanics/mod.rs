@@ -1,0 +1,1 @@
+//! Per-knot rows of the quasi-static model and their derivatives (being written).

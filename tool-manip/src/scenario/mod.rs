@@ -1,0 +1,1 @@
+//! Scenarios: TOML files, catalogue entries, overrides (being written).
