@@ -1,0 +1,104 @@
+/* C interface to a persistent Ipopt 3.11 application.
+ *
+ * The 3.11 C interface (IpStdCInterface.h) creates a fresh IpoptApplication
+ * per solve, so it cannot re-optimise (keeping MUMPS's symbolic analysis),
+ * report iteration counts or expose the current iterate. This shim keeps one
+ * application and one TNLP alive between solves and reuses the callback types
+ * of IpStdCInterface.h. All indices are 0-based. Nothing here validates
+ * input: the Rust layer does that before calling. */
+#ifndef TM_IPOPT_SHIM_H
+#define TM_IPOPT_SHIM_H
+
+#include "IpStdCInterface.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct TmIpoptApp TmIpoptApp;
+
+/* Problem data for one solve; arrays are read during tm_app_solve only. */
+typedef struct TmProblem {
+  Index n;
+  Index m;
+  Index nnz_jac;
+  Index nnz_hess; /* 0 with eval_h == NULL means limited-memory Hessian */
+  const Number* x_l;
+  const Number* x_u;
+  const Number* g_l;
+  const Number* g_u;
+  const Index* jac_rows;
+  const Index* jac_cols;
+  const Index* hess_rows;
+  const Index* hess_cols;
+  /* Starting point; z_l, z_u, lambda may be NULL (cold start). */
+  const Number* x0;
+  const Number* z_l0;
+  const Number* z_u0;
+  const Number* lambda0;
+  /* User scaling (used with nlp_scaling_method=user-scaling); NULL = none. */
+  const Number* x_scaling;
+  const Number* g_scaling;
+  Number obj_scaling;
+  Eval_F_CB eval_f;
+  Eval_Grad_F_CB eval_grad_f;
+  Eval_G_CB eval_g;
+  /* Called with iRow = jCol = NULL: values only, structure is above. */
+  Eval_Jac_G_CB eval_jac_g;
+  Eval_H_CB eval_h; /* may be NULL */
+  Intermediate_CB intermediate; /* may be NULL */
+  UserDataPtr user_data;
+} TmProblem;
+
+/* Output buffers (caller-owned, sized n, m) and statistics of one solve. */
+typedef struct TmSolveOutput {
+  Number* x;
+  Number* g;
+  Number* lambda;
+  Number* z_l;
+  Number* z_u;
+  Number objective;
+  Int status;          /* ApplicationReturnStatus */
+  Int finalized;       /* 1 if finalize_solution filled the buffers */
+  Index iterations;
+  Number cpu_time_s;
+  Number wall_time_s;
+  Number dual_inf;
+  Number constr_viol;
+  Number complementarity;
+  Number kkt_error;
+  Index n_obj_evals, n_grad_evals, n_con_evals, n_jac_evals, n_hess_evals;
+  /* Ipopt's timers (wall clock, seconds). */
+  Number t_overall_s;
+  Number t_symbolic_s;
+  Number t_factorization_s;
+  Number t_backsolve_s;
+  Number t_pd_system_s;
+  Number t_func_evals_s;
+  Int reoptimized;     /* 1 if ReOptimizeTNLP was used */
+} TmSolveOutput;
+
+TmIpoptApp* tm_app_create(void);
+void tm_app_free(TmIpoptApp* app);
+
+/* Each returns 1 if Ipopt accepted the option (name, type and range). */
+Bool tm_app_set_str(TmIpoptApp* app, const char* name, const char* value);
+Bool tm_app_set_num(TmIpoptApp* app, const char* name, Number value);
+Bool tm_app_set_int(TmIpoptApp* app, const char* name, Int value);
+
+/* Solve. With reoptimize = 1 the previous structure (n, m, patterns) must be
+ * identical; the shim then calls ReOptimizeTNLP with
+ * warm_start_same_structure=yes. Returns the ApplicationReturnStatus. */
+Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
+                 TmSolveOutput* out);
+
+/* Inside the intermediate callback only: copies the current primal iterate
+ * (length n, user ordering, fixed variables included) into x. Returns 0 when
+ * it is unavailable (restoration phase, or outside a callback). */
+Bool tm_app_current_x(TmIpoptApp* app, Number* x);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
