@@ -1,1 +1,38 @@
+//! A safe layer over Debian's Ipopt 3.11.9 (MUMPS), through `ipopt-sys`.
+//!
+//! - [`Nlp`]: the problem trait (dims, bounds, validated [`Sparsity`],
+//!   f, ∇f, g, Jacobian and Hessian values).
+//! - [`Solver`]: a persistent application with typed options; re-solves of an
+//!   unchanged structure go through `ReOptimizeTNLP` and skip MUMPS's
+//!   symbolic analysis. Warm starts, observers, deadlines and stop tokens via
+//!   [`SolveControl`].
+//! - Everything is validated before Ipopt runs; panics in callbacks are
+//!   caught and resumed after Ipopt returns; one process-wide re-entrant lock
+//!   serialises Ipopt (Debian's MUMPS is not thread-safe).
+//! - [`fd`]: finite-difference checks of gradient, Jacobian (including
+//!   entries outside the pattern) and Hessian; [`derivative_test`]: Ipopt's
+//!   own checker with its verdict parsed.
 
+mod callbacks;
+pub mod derivative_test;
+mod error;
+pub mod fd;
+pub mod test_problems;
+mod lock;
+mod nlp;
+mod observer;
+mod options;
+mod solution;
+mod solver;
+mod sparsity;
+mod status;
+mod validate;
+
+pub use error::{EvalError, FailedSolve, ProblemError, SolveError, StopReason};
+pub use nlp::{Nlp, Scaling};
+pub use observer::{Control, Iteration, StopToken};
+pub use options::{OptionError, OptionValue};
+pub use solution::{EvalCounts, Iterate, Solution, SolveStats, Timings, WarmStart};
+pub use solver::{SolveControl, Solver};
+pub use sparsity::Sparsity;
+pub use status::Status;

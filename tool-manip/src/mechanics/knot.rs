@@ -13,6 +13,7 @@ pub const NNZ_JAC_MAX: usize = 47;
 pub const NNZ_HESS: usize = 12;
 
 /// All 47 potential Jacobian entries (row, var), sorted by row then var.
+#[rustfmt::skip]
 const JAC_FULL: [(usize, usize); NNZ_JAC_MAX] = [
     (ROW_E1, TH_T), (ROW_E1, F_AX), (ROW_E1, F_T), (ROW_E1, F_N),
     (ROW_E2, TH_T), (ROW_E2, F_AY), (ROW_E2, F_T), (ROW_E2, F_N),
@@ -231,6 +232,7 @@ impl KnotModel {
     }
 
     /// All 47 partials in [`JAC_FULL`] order (Appendix B).
+    #[rustfmt::skip]
     fn jacobian_full(&self, z: &[f64]) -> [f64; NNZ_JAC_MAX] {
         let e = self.eval(z);
         let (c_t, s_t, c_g, s_g, c_e, s_e) = (e.c_t, e.s_t, e.c_g, e.s_g, e.c_e, e.s_e);
@@ -299,8 +301,10 @@ impl KnotModel {
         let l_by = l(ROW_E2) - l(ROW_E5);
         let e6_tt = self.tool_weight_n * (c_t * v_x - s_t * v_y);
         // ∂²/∂θ_T∂f of the δ-dependent rows (E3, I5, I6); the θ_O partner is its negative.
-        let ft_delta = l(ROW_E3) * e.arm_b + l(ROW_I5) * (-s_e - rho * c_e) + l(ROW_I6) * (s_e - rho * c_e);
-        let fn_delta = -l(ROW_E3) * e.arm_a + l(ROW_I5) * (-c_e + rho * s_e) + l(ROW_I6) * (c_e + rho * s_e);
+        let ft_delta =
+            l(ROW_E3) * e.arm_b + l(ROW_I5) * (-s_e - rho * c_e) + l(ROW_I6) * (s_e - rho * c_e);
+        let fn_delta =
+            -l(ROW_E3) * e.arm_a + l(ROW_I5) * (-c_e + rho * s_e) + l(ROW_I6) * (c_e + rho * s_e);
         out[0] = delta_dd + l(ROW_E3) * self.object_gravity_moment(&e);
         out[1] = -delta_dd;
         out[2] = delta_dd - l_bx * fb_x - l_by * fb_y + l(ROW_E6) * e6_tt;
@@ -392,7 +396,10 @@ mod tests {
             let m = KnotModel::new(&p);
             let expected = if p.tool_grasp_m[0] == 0.0 { 46 } else { 47 };
             assert_eq!(m.jacobian_structure().len(), expected, "{name}");
-            assert!(m.jacobian_structure().windows(2).all(|w| w[0] < w[1]), "{name}");
+            assert!(
+                m.jacobian_structure().windows(2).all(|w| w[0] < w[1]),
+                "{name}"
+            );
             assert_eq!(m.hessian_structure().len(), NNZ_HESS);
             assert!(m.hessian_structure().iter().all(|&(i, j)| i >= j));
             for (k, &(i, j)) in m.hessian_structure().iter().enumerate() {
@@ -434,7 +441,14 @@ mod tests {
                     for v in 0..NV {
                         let err = scaled_err(an[r][v], fd[r][v]);
                         max_err = max_err.max(err);
-                        assert!(err < 1e-7, "{name} {} d/d{}: {} vs {}", ROW_NAMES[r], VAR_NAMES[v], an[r][v], fd[r][v]);
+                        assert!(
+                            err < 1e-7,
+                            "{name} {} d/d{}: {} vs {}",
+                            ROW_NAMES[r],
+                            VAR_NAMES[v],
+                            an[r][v],
+                            fd[r][v]
+                        );
                     }
                 }
             }
@@ -451,12 +465,23 @@ mod tests {
             for _ in 0..STATES_PER_SCENARIO {
                 let z = random_state(&mut rng);
                 for row in 0..NR {
-                    let (an, fd) = (dense_hessian_of_row(&m, &z, row), fd_hessian_of_row(&m, &z, row));
+                    let (an, fd) = (
+                        dense_hessian_of_row(&m, &z, row),
+                        fd_hessian_of_row(&m, &z, row),
+                    );
                     for i in 0..NV {
                         for j in 0..NV {
                             let err = scaled_err(an[i][j], fd[i][j]);
                             max_err = max_err.max(err);
-                            assert!(err < 1e-7, "{name} {} ({},{}): {} vs {}", ROW_NAMES[row], VAR_NAMES[i], VAR_NAMES[j], an[i][j], fd[i][j]);
+                            assert!(
+                                err < 1e-7,
+                                "{name} {} ({},{}): {} vs {}",
+                                ROW_NAMES[row],
+                                VAR_NAMES[i],
+                                VAR_NAMES[j],
+                                an[i][j],
+                                fd[i][j]
+                            );
                         }
                     }
                 }
@@ -505,7 +530,12 @@ mod tests {
                 for r in 0..NR {
                     for v in 0..NV {
                         let declared = m.jacobian_index(r, v).is_some();
-                        assert!(declared || fd[r][v] == 0.0, "{name}: missing J({}, {})", ROW_NAMES[r], VAR_NAMES[v]);
+                        assert!(
+                            declared || fd[r][v] == 0.0,
+                            "{name}: missing J({}, {})",
+                            ROW_NAMES[r],
+                            VAR_NAMES[v]
+                        );
                         jac_seen[r][v] = jac_seen[r][v].max(fd[r][v].abs());
                     }
                 }
@@ -514,7 +544,13 @@ mod tests {
                     for i in 0..NV {
                         for j in 0..=i {
                             let declared = m.hessian_index(i, j).is_some();
-                            assert!(declared || fd_h[i][j] == 0.0, "{name}: missing H({}, {}) in {}", VAR_NAMES[i], VAR_NAMES[j], ROW_NAMES[row]);
+                            assert!(
+                                declared || fd_h[i][j] == 0.0,
+                                "{name}: missing H({}, {}) in {}",
+                                VAR_NAMES[i],
+                                VAR_NAMES[j],
+                                ROW_NAMES[row]
+                            );
                             hess_seen[i][j] = hess_seen[i][j].max(fd_h[i][j].abs());
                         }
                     }
@@ -527,14 +563,24 @@ mod tests {
                     assert_eq!(jac_seen[r][v], 0.0);
                     continue;
                 }
-                assert!(jac_seen[r][v] > 1e-6, "{name}: extra J({}, {})", ROW_NAMES[r], VAR_NAMES[v]);
+                assert!(
+                    jac_seen[r][v] > 1e-6,
+                    "{name}: extra J({}, {})",
+                    ROW_NAMES[r],
+                    VAR_NAMES[v]
+                );
             }
             for &(i, j) in m.hessian_structure() {
                 if (i == U_X || i == U_Y) && i == j {
                     assert_eq!(hess_seen[i][j], 0.0);
                     continue;
                 }
-                assert!(hess_seen[i][j] > 1e-6, "{name}: extra H({}, {})", VAR_NAMES[i], VAR_NAMES[j]);
+                assert!(
+                    hess_seen[i][j] > 1e-6,
+                    "{name}: extra H({}, {})",
+                    VAR_NAMES[i],
+                    VAR_NAMES[j]
+                );
             }
         }
     }
@@ -554,7 +600,9 @@ mod tests {
                 let g = rows_vec(&m, &z);
                 let bal = balance_residuals(&p, &z);
                 let pts = knot_points(&p, &z);
-                let close = |a: f64, b: f64, what: &str| assert!((a - b).abs() < 1e-12, "{name} {what}: {a} vs {b}");
+                let close = |a: f64, b: f64, what: &str| {
+                    assert!((a - b).abs() < 1e-12, "{name} {what}: {a} vs {b}")
+                };
                 close(g[ROW_E1], bal.object_force_n[0], "E1");
                 close(g[ROW_E2], bal.object_force_n[1], "E2");
                 close(g[ROW_E4], bal.tool_force_n[0], "E4");

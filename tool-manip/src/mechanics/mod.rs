@@ -14,8 +14,12 @@ pub mod statics;
 #[cfg(test)]
 mod testing;
 
-pub use checks::{goal_screen, knot_violations, start_screen, Condition, DeltaWindow, KnotLimits, Violation};
-pub use geometry::{balance_residuals, knot_points, BalanceResiduals, KnotPoints, PAD_LENGTH_M, REFERENCE_POINTS_M};
+pub use checks::{
+    goal_screen, knot_violations, start_screen, Condition, DeltaWindow, KnotLimits, Violation,
+};
+pub use geometry::{
+    balance_residuals, knot_points, BalanceResiduals, KnotPoints, PAD_LENGTH_M, REFERENCE_POINTS_M,
+};
 pub use knot::{KnotModel, HESSIAN_STRUCTURE, NNZ_HESS, NNZ_JAC_MAX};
 pub use statics::{static_knot, StaticsError};
 
@@ -45,7 +49,9 @@ pub const U_X: usize = 7;
 pub const U_Y: usize = 8;
 
 /// Short variable names, indexed by the constants above.
-pub const VAR_NAMES: [&str; NV] = ["theta_o", "theta_t", "theta_g", "f_ax", "f_ay", "f_t", "f_n", "u_x", "u_y"];
+pub const VAR_NAMES: [&str; NV] = [
+    "theta_o", "theta_t", "theta_g", "f_ax", "f_ay", "f_t", "f_n", "u_x", "u_y",
+];
 
 // Row order within a knot: equalities, then one-sided inequalities (≤ 0), then the ranged G1.
 pub const ROW_E1: usize = 0;

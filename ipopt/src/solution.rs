@@ -1,0 +1,102 @@
+//! What a solve returns: the point, multipliers and statistics.
+
+use std::time::Duration;
+
+use crate::status::Status;
+
+/// Primal-dual point: x, g(x), constraint multipliers λ and bound
+/// multipliers z_L, z_U (Ipopt's sign convention).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Iterate {
+    pub x: Vec<f64>,
+    pub g: Vec<f64>,
+    pub lambda: Vec<f64>,
+    pub z_l: Vec<f64>,
+    pub z_u: Vec<f64>,
+    pub objective: f64,
+}
+
+/// A warm start: a previous (possibly shifted) primal-dual point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WarmStart {
+    pub x: Vec<f64>,
+    pub lambda: Vec<f64>,
+    pub z_l: Vec<f64>,
+    pub z_u: Vec<f64>,
+}
+
+/// Time spent in Ipopt's parts (wall clock).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Timings {
+    pub total: Duration,
+    /// MUMPS analysis (ordering and symbolic factorisation).
+    pub symbolic_factorization: Duration,
+    /// Reads 0 with MUMPS in 3.11 (see PERF.md); kept for other solvers.
+    pub numeric_factorization: Duration,
+    pub back_solve: Duration,
+    /// Whole primal-dual system solves (factorisation + solves + refinement).
+    pub pd_system: Duration,
+    /// Function evaluations as Ipopt timed them.
+    pub function_evaluations: Duration,
+    /// Time inside this crate's callbacks (measured in Rust).
+    pub callbacks: Duration,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct EvalCounts {
+    pub objective: usize,
+    pub gradient: usize,
+    pub constraints: usize,
+    pub jacobian: usize,
+    pub hessian: usize,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    pub iterations: usize,
+    pub cpu_time: Duration,
+    pub wall_time: Duration,
+    /// Unscaled final infeasibilities as Ipopt reports them.
+    pub dual_infeasibility: f64,
+    pub constraint_violation: f64,
+    pub complementarity: f64,
+    pub kkt_error: f64,
+    pub evaluations: EvalCounts,
+    pub timings: Timings,
+    /// True if the solve reused the previous structure (`ReOptimizeTNLP`).
+    pub reoptimized: bool,
+}
+
+/// A solve that ended at a solution (see [`Status::is_success`]).
+#[derive(Clone, Debug)]
+pub struct Solution {
+    pub status: Status,
+    pub iterate: Iterate,
+    pub stats: SolveStats,
+}
+
+impl Solution {
+    pub fn x(&self) -> &[f64] {
+        &self.iterate.x
+    }
+    pub fn objective(&self) -> f64 {
+        self.iterate.objective
+    }
+    /// The primal-dual point as a warm start for a similar problem.
+    pub fn warm_start(&self) -> WarmStart {
+        WarmStart {
+            x: self.iterate.x.clone(),
+            lambda: self.iterate.lambda.clone(),
+            z_l: self.iterate.z_l.clone(),
+            z_u: self.iterate.z_u.clone(),
+        }
+    }
+}
+
+pub(crate) fn seconds(s: f64) -> Duration {
+    if s.is_finite() && s > 0.0 {
+        Duration::from_secs_f64(s)
+    } else {
+        Duration::ZERO
+    }
+}

@@ -1,0 +1,374 @@
+//! The solver: one persistent Ipopt application, options, and solves that
+//! re-use the previous structure (`ReOptimizeTNLP`) when it is unchanged.
+
+use std::ffi::CString;
+use std::panic::resume_unwind;
+use std::time::{Duration, Instant};
+
+use ipopt_sys as sys;
+
+use crate::callbacks::{self, Context, Observer};
+use crate::error::{FailedSolve, ProblemError, SolveError};
+use crate::lock::lock_ipopt;
+use crate::nlp::Nlp;
+use crate::observer::{Control, Iteration, StopToken};
+use crate::options::{OptionError, OptionValue};
+use crate::solution::{seconds, EvalCounts, Iterate, Solution, SolveStats, Timings, WarmStart};
+use crate::sparsity::Sparsity;
+use crate::status::Status;
+use crate::validate::{self, ProblemData};
+
+/// Per-solve controls: warm start, deadline, stop token, observer.
+#[derive(Default)]
+pub struct SolveControl<'a> {
+    warm_start: Option<&'a WarmStart>,
+    deadline: Option<Duration>,
+    stop: Option<StopToken>,
+    observer: Option<Observer<'a>>,
+    fresh_structure: bool,
+}
+
+impl<'a> SolveControl<'a> {
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Start from a previous primal-dual point (sets `warm_start_init_point`).
+    pub fn warm_start(mut self, w: &'a WarmStart) -> Self {
+        self.warm_start = Some(w);
+        self
+    }
+    /// Stop at the first iteration that ends after this wall time.
+    pub fn deadline(mut self, d: Duration) -> Self {
+        self.deadline = Some(d);
+        self
+    }
+    pub fn stop_token(mut self, t: StopToken) -> Self {
+        self.stop = Some(t);
+        self
+    }
+    /// Called after every iteration; returning [`Control::Stop`] ends the solve.
+    pub fn observer(mut self, f: &'a mut dyn FnMut(&Iteration<'_>) -> Control) -> Self {
+        self.observer = Some(f);
+        self
+    }
+    /// Never re-use the previous structure (forces a full `OptimizeTNLP`).
+    pub fn fresh_structure(mut self) -> Self {
+        self.fresh_structure = true;
+        self
+    }
+}
+
+#[derive(PartialEq)]
+struct Structure {
+    n: usize,
+    m: usize,
+    jac: Sparsity,
+    hess: Option<Sparsity>,
+}
+
+/// A persistent Ipopt application. Options persist across solves.
+///
+/// Every call into Ipopt holds the process-wide Ipopt lock, so solvers may
+/// live on different threads; their solves run one at a time.
+pub struct Solver {
+    app: *mut sys::TmIpoptApp,
+    options: Vec<(String, OptionValue)>,
+    previous: Option<Structure>,
+}
+
+// SAFETY: the application is only touched under the global Ipopt lock, and
+// nothing in it is tied to the creating thread.
+unsafe impl Send for Solver {}
+
+impl Solver {
+    /// A solver with `sb=yes`, `print_level=0` and no options file.
+    pub fn new() -> Result<Self, ProblemError> {
+        let app = {
+            let _lock = lock_ipopt();
+            // SAFETY: plain constructor call.
+            unsafe { sys::tm_app_create() }
+        };
+        if app.is_null() {
+            return Err(ProblemError::CreateFailed);
+        }
+        let mut solver = Self { app, options: Vec::new(), previous: None };
+        for (name, value) in [("sb", "yes"), ("option_file_name", "")] {
+            solver.set_option(name, value).map_err(|_| ProblemError::CreateFailed)?;
+        }
+        solver.set_option("print_level", 0).map_err(|_| ProblemError::CreateFailed)?;
+        Ok(solver)
+    }
+
+    /// Sets an option now; Ipopt checks its name, type and range.
+    pub fn set_option(&mut self, name: &str, value: impl Into<OptionValue>) -> Result<(), OptionError> {
+        let value = value.into();
+        self.apply_option(name, &value)?;
+        self.options.retain(|(n, _)| n != name);
+        self.options.push((name.to_owned(), value));
+        Ok(())
+    }
+
+    /// The options set so far, in order.
+    pub fn options(&self) -> &[(String, OptionValue)] {
+        &self.options
+    }
+
+    fn apply_option(&mut self, name: &str, value: &OptionValue) -> Result<(), OptionError> {
+        let reject = || OptionError::rejected(name, value);
+        let c_name = CString::new(name).map_err(|_| reject())?;
+        let _lock = lock_ipopt();
+        // SAFETY: app is valid; strings are NUL-terminated and live for the call.
+        let ok = unsafe {
+            match value {
+                OptionValue::Str(s) => {
+                    let c_val = CString::new(s.as_str()).map_err(|_| reject())?;
+                    sys::tm_app_set_str(self.app, c_name.as_ptr(), c_val.as_ptr())
+                }
+                OptionValue::Num(x) if !x.is_finite() => 0,
+                OptionValue::Num(x) => sys::tm_app_set_num(self.app, c_name.as_ptr(), *x),
+                OptionValue::Int(i) => sys::tm_app_set_int(self.app, c_name.as_ptr(), *i),
+            }
+        };
+        if ok != 0 {
+            Ok(())
+        } else {
+            Err(reject())
+        }
+    }
+
+    /// Sets an option the solver itself manages; these names are known good.
+    fn set_internal(&mut self, name: &str, value: &str) {
+        let v = OptionValue::from(value);
+        self.apply_option(name, &v).unwrap_or_else(|e| panic!("internal option: {e}"));
+    }
+
+    fn user_option(&self, name: &str) -> Option<&OptionValue> {
+        self.options.iter().find(|(n, _)| n == name).map(|(_, v)| v)
+    }
+
+    pub fn solve<P: Nlp + ?Sized>(&mut self, nlp: &mut P) -> Result<Solution, SolveError> {
+        self.solve_with(nlp, SolveControl::new())
+    }
+
+    /// Validates the problem, then solves it under the Ipopt lock. A panic
+    /// in a callback is resumed here, after Ipopt has returned.
+    pub fn solve_with<P: Nlp + ?Sized>(
+        &mut self,
+        nlp: &mut P,
+        control: SolveControl<'_>,
+    ) -> Result<Solution, SolveError> {
+        let data = validate::collect(nlp)?;
+        if let Some(w) = control.warm_start {
+            validate::check_warm_start(w, data.n, data.m)?;
+        }
+        let structure = Structure {
+            n: data.n,
+            m: data.m,
+            jac: data.jac.clone(),
+            hess: data.hess.clone(),
+        };
+        let reoptimize = !control.fresh_structure && self.previous.as_ref() == Some(&structure);
+        let _lock = lock_ipopt();
+        self.configure(&data, control.warm_start.is_some());
+        let (outcome, panic) = self.run(nlp, &data, control, reoptimize);
+        self.previous = match (&panic, outcome.status.algorithm_ran()) {
+            (None, true) => Some(structure),
+            _ => None,
+        };
+        drop(_lock);
+        if let Some(payload) = panic {
+            resume_unwind(payload);
+        }
+        outcome.into_result()
+    }
+
+    fn configure(&mut self, data: &ProblemData, warm: bool) {
+        let user_lbfgs = self.user_option("hessian_approximation")
+            == Some(&OptionValue::from("limited-memory"));
+        let hessian = if data.hess.is_none() || user_lbfgs { "limited-memory" } else { "exact" };
+        self.set_internal("hessian_approximation", hessian);
+        self.set_internal("warm_start_init_point", if warm { "yes" } else { "no" });
+    }
+
+    fn run<P: Nlp + ?Sized>(
+        &mut self,
+        nlp: &mut P,
+        data: &ProblemData,
+        control: SolveControl<'_>,
+        reoptimize: bool,
+    ) -> (Outcome, Option<Box<dyn std::any::Any + Send>>) {
+        let start = Instant::now();
+        let mut ctx = Context {
+            nlp,
+            observer: control.observer,
+            app: self.app,
+            n: data.n,
+            start,
+            deadline: control.deadline.map(|d| start + d),
+            stop: control.stop,
+            panic: None,
+            eval_error: None,
+            stop_reason: None,
+            callback_time: Duration::ZERO,
+        };
+        let mut buffers = Buffers::new(data.n, data.m);
+        let problem = problem_def::<P>(data, control.warm_start, &mut ctx);
+        let mut out = buffers.output();
+        // SAFETY: every pointer in `problem` and `out` refers to data that
+        // outlives the call; lengths were validated against n, m and nnz.
+        let code = unsafe { sys::tm_app_solve(self.app, &problem, reoptimize as i32, &mut out) };
+        let outcome = Outcome {
+            status: Status::from_code(code),
+            stop_reason: ctx.stop_reason,
+            eval_error: ctx.eval_error.take(),
+            stats: stats(&out, ctx.callback_time),
+            iterate: (out.finalized != 0).then(|| buffers.into_iterate(out.objective)),
+        };
+        (outcome, ctx.panic.take())
+    }
+}
+
+impl Drop for Solver {
+    fn drop(&mut self) {
+        let _lock = lock_ipopt();
+        // SAFETY: app came from tm_app_create and is freed once.
+        unsafe { sys::tm_app_free(self.app) };
+    }
+}
+
+fn problem_def<P: Nlp + ?Sized>(
+    data: &ProblemData,
+    warm: Option<&WarmStart>,
+    ctx: &mut Context<'_, '_, P>,
+) -> sys::TmProblem {
+    let (x_scaling, g_scaling, obj_scaling) = match &data.scaling {
+        Some(s) => (opt_ptr(&s.variables), opt_ptr(&s.constraints), s.objective),
+        None => (std::ptr::null(), std::ptr::null(), 1.0),
+    };
+    let hess = data.hess.as_ref();
+    sys::TmProblem {
+        n: data.n as i32,
+        m: data.m as i32,
+        nnz_jac: data.jac.nnz() as i32,
+        nnz_hess: hess.map_or(0, |h| h.nnz() as i32),
+        x_l: data.x_l.as_ptr(),
+        x_u: data.x_u.as_ptr(),
+        g_l: data.g_l.as_ptr(),
+        g_u: data.g_u.as_ptr(),
+        jac_rows: data.jac.row_ptr(),
+        jac_cols: data.jac.col_ptr(),
+        hess_rows: hess.map_or(std::ptr::null(), |h| h.row_ptr()),
+        hess_cols: hess.map_or(std::ptr::null(), |h| h.col_ptr()),
+        x0: warm.map_or(data.x0.as_ptr(), |w| w.x.as_ptr()),
+        z_l0: warm.map_or(std::ptr::null(), |w| w.z_l.as_ptr()),
+        z_u0: warm.map_or(std::ptr::null(), |w| w.z_u.as_ptr()),
+        lambda0: warm.map_or(std::ptr::null(), |w| w.lambda.as_ptr()),
+        x_scaling,
+        g_scaling,
+        obj_scaling,
+        eval_f: Some(callbacks::eval_f::<P>),
+        eval_grad_f: Some(callbacks::eval_grad_f::<P>),
+        eval_g: Some(callbacks::eval_g::<P>),
+        eval_jac_g: Some(callbacks::eval_jac_g::<P>),
+        eval_h: hess.map(|_| callbacks::eval_h::<P> as _),
+        intermediate: Some(callbacks::intermediate::<P>),
+        user_data: ctx as *mut Context<'_, '_, P> as *mut std::ffi::c_void,
+    }
+}
+
+fn opt_ptr(v: &Option<Vec<f64>>) -> *const f64 {
+    v.as_ref().map_or(std::ptr::null(), |v| v.as_ptr())
+}
+
+struct Buffers {
+    x: Vec<f64>,
+    g: Vec<f64>,
+    lambda: Vec<f64>,
+    z_l: Vec<f64>,
+    z_u: Vec<f64>,
+}
+
+impl Buffers {
+    fn new(n: usize, m: usize) -> Self {
+        Self {
+            x: vec![0.0; n],
+            g: vec![0.0; m],
+            lambda: vec![0.0; m],
+            z_l: vec![0.0; n],
+            z_u: vec![0.0; n],
+        }
+    }
+
+    fn output(&mut self) -> sys::TmSolveOutput {
+        // SAFETY: TmSolveOutput is plain data; all-zero is a valid value.
+        let mut out: sys::TmSolveOutput = unsafe { std::mem::zeroed() };
+        out.x = self.x.as_mut_ptr();
+        out.g = self.g.as_mut_ptr();
+        out.lambda = self.lambda.as_mut_ptr();
+        out.z_l = self.z_l.as_mut_ptr();
+        out.z_u = self.z_u.as_mut_ptr();
+        out
+    }
+
+    fn into_iterate(self, objective: f64) -> Iterate {
+        Iterate { x: self.x, g: self.g, lambda: self.lambda, z_l: self.z_l, z_u: self.z_u, objective }
+    }
+}
+
+fn count(i: i32) -> usize {
+    i.max(0) as usize
+}
+
+fn stats(out: &sys::TmSolveOutput, callback_time: Duration) -> SolveStats {
+    SolveStats {
+        iterations: count(out.iterations),
+        cpu_time: seconds(out.cpu_time_s),
+        wall_time: seconds(out.wall_time_s),
+        dual_infeasibility: out.dual_inf,
+        constraint_violation: out.constr_viol,
+        complementarity: out.complementarity,
+        kkt_error: out.kkt_error,
+        evaluations: EvalCounts {
+            objective: count(out.n_obj_evals),
+            gradient: count(out.n_grad_evals),
+            constraints: count(out.n_con_evals),
+            jacobian: count(out.n_jac_evals),
+            hessian: count(out.n_hess_evals),
+        },
+        timings: Timings {
+            total: seconds(out.t_overall_s),
+            symbolic_factorization: seconds(out.t_symbolic_s),
+            numeric_factorization: seconds(out.t_factorization_s),
+            back_solve: seconds(out.t_backsolve_s),
+            pd_system: seconds(out.t_pd_system_s),
+            function_evaluations: seconds(out.t_func_evals_s),
+            callbacks: callback_time,
+        },
+        reoptimized: out.reoptimized != 0,
+    }
+}
+
+struct Outcome {
+    status: Status,
+    stop_reason: Option<crate::error::StopReason>,
+    eval_error: Option<crate::error::EvalError>,
+    stats: SolveStats,
+    iterate: Option<Iterate>,
+}
+
+impl Outcome {
+    fn into_result(self) -> Result<Solution, SolveError> {
+        match self.iterate {
+            Some(iterate) if self.status.is_success() => {
+                Ok(Solution { status: self.status, iterate, stats: self.stats })
+            }
+            last_iterate => Err(SolveError::Failed(Box::new(FailedSolve {
+                status: self.status,
+                stop_reason: self.stop_reason,
+                eval_error: self.eval_error,
+                last_iterate,
+                stats: self.stats,
+            }))),
+        }
+    }
+}
