@@ -76,6 +76,15 @@ unsafe fn context<'a, P: ?Sized>(ud: UserDataPtr) -> &'a mut Context<'a, 'a, P> 
     &mut *(ud as *mut Context<'a, 'a, P>)
 }
 
+/// Non-finite callback output becomes an evaluation error: NaN entries in
+/// the KKT matrix crash MUMPS's analysis (dmumps_mtransw) in 3.11.
+fn finite(what: &'static str, values: &[f64]) -> Result<(), EvalError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(EvalError(format!("{what}[{k}] = {} is not finite", values[k]))),
+    }
+}
+
 unsafe fn slice<'a>(p: *const Number, len: usize) -> &'a [f64] {
     if p.is_null() || len == 0 {
         &[]
@@ -102,7 +111,9 @@ pub(crate) unsafe extern "C" fn eval_f<P: Nlp + ?Sized>(
     let ctx = context::<P>(ud);
     let x = slice(x, n as usize);
     ctx.guard(|nlp| {
-        *obj = nlp.objective(x, new_x != 0)?;
+        let value = nlp.objective(x, new_x != 0)?;
+        finite("objective", &[value])?;
+        *obj = value;
         Ok(())
     })
 }
@@ -116,7 +127,10 @@ pub(crate) unsafe extern "C" fn eval_grad_f<P: Nlp + ?Sized>(
 ) -> Bool {
     let ctx = context::<P>(ud);
     let (x, grad) = (slice(x, n as usize), slice_mut(grad, n as usize));
-    ctx.guard(|nlp| nlp.gradient(x, new_x != 0, grad))
+    ctx.guard(|nlp| {
+        nlp.gradient(x, new_x != 0, grad)?;
+        finite("gradient", grad)
+    })
 }
 
 pub(crate) unsafe extern "C" fn eval_g<P: Nlp + ?Sized>(
@@ -129,7 +143,10 @@ pub(crate) unsafe extern "C" fn eval_g<P: Nlp + ?Sized>(
 ) -> Bool {
     let ctx = context::<P>(ud);
     let (x, g) = (slice(x, n as usize), slice_mut(g, m as usize));
-    ctx.guard(|nlp| nlp.constraints(x, new_x != 0, g))
+    ctx.guard(|nlp| {
+        nlp.constraints(x, new_x != 0, g)?;
+        finite("constraints", g)
+    })
 }
 
 pub(crate) unsafe extern "C" fn eval_jac_g<P: Nlp + ?Sized>(
@@ -145,7 +162,10 @@ pub(crate) unsafe extern "C" fn eval_jac_g<P: Nlp + ?Sized>(
 ) -> Bool {
     let ctx = context::<P>(ud);
     let (x, values) = (slice(x, n as usize), slice_mut(values, nele as usize));
-    ctx.guard(|nlp| nlp.jacobian_values(x, new_x != 0, values))
+    ctx.guard(|nlp| {
+        nlp.jacobian_values(x, new_x != 0, values)?;
+        finite("jacobian", values)
+    })
 }
 
 pub(crate) unsafe extern "C" fn eval_h<P: Nlp + ?Sized>(
@@ -166,7 +186,10 @@ pub(crate) unsafe extern "C" fn eval_h<P: Nlp + ?Sized>(
     let x = slice(x, n as usize);
     let lambda = slice(lambda, m as usize);
     let values = slice_mut(values, nele as usize);
-    ctx.guard(|nlp| nlp.hessian_values(x, new_x != 0, obj_factor, lambda, values))
+    ctx.guard(|nlp| {
+        nlp.hessian_values(x, new_x != 0, obj_factor, lambda, values)?;
+        finite("hessian", values)
+    })
 }
 
 #[allow(clippy::too_many_arguments)]

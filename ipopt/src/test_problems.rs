@@ -222,8 +222,8 @@ impl Nlp for Hs001 {
     }
 }
 
-/// Two ranged rows: min (x1−2)² + (x2−1)² s.t. 0 ≤ x1+x2 ≤ 1, −1 ≤ x1−x2 ≤ 1.
-/// Both upper ends are active at the optimum x* = (1, 0), f* = 2.
+/// Two ranged rows: min (x1−3)² + (x2−½)² s.t. 0 ≤ x1+x2 ≤ 1, −1 ≤ x1−x2 ≤ 1.
+/// Both upper ends are strictly active (λ = 2.5, 1.5) at x* = (1, 0), f* = 4.25.
 #[derive(Clone, Debug, Default)]
 pub struct RangedQp;
 
@@ -252,11 +252,11 @@ impl Nlp for RangedQp {
         Sparsity::lower_triangular(2, &[(0, 0), (1, 1)]).ok()
     }
     fn objective(&mut self, x: &[f64], _: bool) -> Result<f64, EvalError> {
-        Ok((x[0] - 2.0).powi(2) + (x[1] - 1.0).powi(2))
+        Ok((x[0] - 3.0).powi(2) + (x[1] - 0.5).powi(2))
     }
     fn gradient(&mut self, x: &[f64], _: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        g[0] = 2.0 * (x[0] - 2.0);
-        g[1] = 2.0 * (x[1] - 1.0);
+        g[0] = 2.0 * (x[0] - 3.0);
+        g[1] = 2.0 * (x[1] - 0.5);
         Ok(())
     }
     fn constraints(&mut self, x: &[f64], _: bool, g: &mut [f64]) -> Result<(), EvalError> {

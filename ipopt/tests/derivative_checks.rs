@@ -1,0 +1,98 @@
+//! The finite-difference checkers and Ipopt's own derivative test find a
+//! planted error and a missing pattern entry, and pass a correct problem.
+
+use ipopt::derivative_test::{self, Order};
+use ipopt::fd::{check_hessian, check_jacobian, FdOptions};
+use ipopt::test_problems::Hs071;
+use ipopt::{EvalError, Nlp, Sparsity};
+
+/// HS071 with a wrong Jacobian entry or a Jacobian pattern missing (1, 3).
+struct Wrong {
+    inner: Hs071,
+    bad_value: bool,
+    drop_entry: bool,
+    bad_hessian: bool,
+}
+
+impl Nlp for Wrong {
+    fn num_variables(&self) -> usize {
+        4
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+        self.inner.variable_bounds(l, u)
+    }
+    fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+        self.inner.constraint_bounds(l, u)
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[1.5, 4.0, 3.5, 1.2]);
+    }
+    fn jacobian_sparsity(&self) -> Sparsity {
+        let n = if self.drop_entry { 7 } else { 8 };
+        let entries: Vec<_> = (0..n).map(|k| (k / 4, k % 4)).collect();
+        Sparsity::new(2, 4, &entries).unwrap()
+    }
+    fn hessian_sparsity(&self) -> Option<Sparsity> {
+        self.inner.hessian_sparsity()
+    }
+    fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
+        self.inner.objective(x, n)
+    }
+    fn gradient(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.gradient(x, n, g)
+    }
+    fn constraints(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.constraints(x, n, g)
+    }
+    fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), EvalError> {
+        let mut full = [0.0; 8];
+        self.inner.jacobian_values(x, n, &mut full)?;
+        if self.bad_value {
+            full[5] *= 1.1;
+        }
+        v.copy_from_slice(&full[..v.len()]);
+        Ok(())
+    }
+    fn hessian_values(&mut self, x: &[f64], n: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.hessian_values(x, n, s, l, v)?;
+        if self.bad_hessian {
+            v[4] += 0.5;
+        }
+        Ok(())
+    }
+}
+
+fn wrong(bad_value: bool, drop_entry: bool, bad_hessian: bool) -> Wrong {
+    Wrong { inner: Hs071::default(), bad_value, drop_entry, bad_hessian }
+}
+
+const X: [f64; 4] = [1.5, 4.0, 3.5, 1.2];
+
+#[test]
+fn fd_finds_wrong_value_and_missing_entry() {
+    let opts = FdOptions::default();
+    assert!(check_jacobian(&mut wrong(false, false, false), &X, &opts).unwrap().passed());
+    let r = check_jacobian(&mut wrong(true, false, false), &X, &opts).unwrap();
+    assert_eq!(r.mismatches.len(), 1);
+    assert_eq!((r.mismatches[0].row, r.mismatches[0].col), (1, 1));
+    let r = check_jacobian(&mut wrong(false, true, false), &X, &opts).unwrap();
+    assert!(r.mismatches.is_empty());
+    assert_eq!(r.outside_pattern.len(), 1);
+    assert_eq!((r.outside_pattern[0].row, r.outside_pattern[0].col), (1, 3));
+    let r = check_hessian(&mut wrong(false, false, true), &X, 1.0, &[0.5, 0.2], &opts).unwrap();
+    assert_eq!(r.mismatches.len(), 1);
+    assert_eq!((r.mismatches[0].row, r.mismatches[0].col), (2, 1));
+}
+
+#[test]
+fn ipopt_derivative_test_verdicts() {
+    let good = derivative_test::run(&mut wrong(false, false, false), Order::Second, 1e-4).unwrap();
+    assert!(good.passed(), "{good:?}");
+    let bad = derivative_test::run(&mut wrong(true, false, false), Order::First, 1e-4).unwrap();
+    assert!(bad.verdict_found && bad.errors >= 1, "{bad:?}");
+    let bad = derivative_test::run(&mut wrong(false, false, true), Order::Second, 1e-4).unwrap();
+    assert!(bad.errors >= 1, "{bad:?}");
+}
