@@ -81,7 +81,10 @@ unsafe fn context<'a, P: ?Sized>(ud: UserDataPtr) -> &'a mut Context<'a, 'a, P> 
 fn finite(what: &'static str, values: &[f64]) -> Result<(), EvalError> {
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(k) => Err(EvalError(format!("{what}[{k}] = {} is not finite", values[k]))),
+        Some(k) => Err(EvalError(format!(
+            "{what}[{k}] = {} is not finite",
+            values[k]
+        ))),
     }
 }
 

@@ -54,7 +54,10 @@ impl std::error::Error for DerivativeTestError {}
 fn temp_path() -> PathBuf {
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
     let k = COUNTER.fetch_add(1, Ordering::SeqCst);
-    std::env::temp_dir().join(format!("ipopt-derivative-test-{}-{k}.txt", std::process::id()))
+    std::env::temp_dir().join(format!(
+        "ipopt-derivative-test-{}-{k}.txt",
+        std::process::id()
+    ))
 }
 
 /// Checks the derivatives at the problem's initial point with a fresh solver
@@ -79,7 +82,9 @@ pub fn run<P: Nlp + ?Sized>(
         ("file_print_level", 5.into()),
     ];
     for (name, value) in settings {
-        solver.set_option(name, value).map_err(DerivativeTestError::Option)?;
+        solver
+            .set_option(name, value)
+            .map_err(DerivativeTestError::Option)?;
     }
     // max_iter = 0 ends in MaximumIterationsExceeded: expected here.
     match solver.solve(nlp) {
@@ -105,10 +110,18 @@ fn parse(text: &str) -> DerivativeTestReport {
             verdict_found = true;
         } else if let Some(rest) = line.trim().strip_prefix("Derivative checker detected") {
             verdict_found = true;
-            errors += rest.split_whitespace().next().and_then(|w| w.parse::<usize>().ok()).unwrap_or(1);
+            errors += rest
+                .split_whitespace()
+                .next()
+                .and_then(|w| w.parse::<usize>().ok())
+                .unwrap_or(1);
         }
     }
-    DerivativeTestReport { errors, flagged, verdict_found }
+    DerivativeTestReport {
+        errors,
+        flagged,
+        verdict_found,
+    }
 }
 
 #[cfg(test)]

@@ -10,13 +10,40 @@ use crate::status::Status;
 #[derive(Clone, Debug, PartialEq)]
 pub enum ProblemError {
     NoVariables,
-    Length { what: String, expected: usize, actual: usize },
-    NotFinite { what: &'static str, index: usize, value: f64 },
-    InvertedBounds { what: &'static str, index: usize, lower: f64, upper: f64 },
-    InfiniteBound { what: &'static str, index: usize, value: f64 },
-    Sparsity { what: &'static str, entry: usize, reason: String },
-    Negative { what: &'static str, index: usize, value: f64 },
-    TooLarge { what: &'static str },
+    Length {
+        what: String,
+        expected: usize,
+        actual: usize,
+    },
+    NotFinite {
+        what: &'static str,
+        index: usize,
+        value: f64,
+    },
+    InvertedBounds {
+        what: &'static str,
+        index: usize,
+        lower: f64,
+        upper: f64,
+    },
+    InfiniteBound {
+        what: &'static str,
+        index: usize,
+        value: f64,
+    },
+    Sparsity {
+        what: &'static str,
+        entry: usize,
+        reason: String,
+    },
+    Negative {
+        what: &'static str,
+        index: usize,
+        value: f64,
+    },
+    TooLarge {
+        what: &'static str,
+    },
     /// Creating the Ipopt application failed (out of memory).
     CreateFailed,
 }
@@ -26,17 +53,38 @@ impl fmt::Display for ProblemError {
         use ProblemError::*;
         match self {
             NoVariables => write!(f, "the problem has no variables (n = 0)"),
-            Length { what, expected, actual } => {
+            Length {
+                what,
+                expected,
+                actual,
+            } => {
                 write!(f, "{what}: expected length {expected}, got {actual}")
             }
-            NotFinite { what, index, value } => write!(f, "{what}[{index}] = {value} is not finite"),
-            InvertedBounds { what, index, lower, upper } => {
-                write!(f, "{what}[{index}]: lower bound {lower} > upper bound {upper}")
+            NotFinite { what, index, value } => {
+                write!(f, "{what}[{index}] = {value} is not finite")
+            }
+            InvertedBounds {
+                what,
+                index,
+                lower,
+                upper,
+            } => {
+                write!(
+                    f,
+                    "{what}[{index}]: lower bound {lower} > upper bound {upper}"
+                )
             }
             InfiniteBound { what, index, value } => {
-                write!(f, "{what}[{index}] = {value}: bound is infinite on the wrong side")
+                write!(
+                    f,
+                    "{what}[{index}] = {value}: bound is infinite on the wrong side"
+                )
             }
-            Sparsity { what, entry, reason } => write!(f, "{what} sparsity entry {entry}: {reason}"),
+            Sparsity {
+                what,
+                entry,
+                reason,
+            } => write!(f, "{what} sparsity entry {entry}: {reason}"),
             Negative { what, index, value } => write!(f, "{what}[{index}] = {value} must be ≥ 0"),
             TooLarge { what } => write!(f, "{what} is too large for Ipopt's 32-bit indices"),
             CreateFailed => write!(f, "could not create the Ipopt application"),

@@ -20,7 +20,11 @@ pub struct FdOptions {
 
 impl Default for FdOptions {
     fn default() -> Self {
-        Self { step: 1e-6, rel_tol: 1e-5, abs_tol: 1e-6 }
+        Self {
+            step: 1e-6,
+            rel_tol: 1e-5,
+            abs_tol: 1e-6,
+        }
     }
 }
 
@@ -59,7 +63,10 @@ struct Dense {
 
 impl Dense {
     fn new(rows: usize, cols: usize) -> Self {
-        Self { cols, data: vec![0.0; rows * cols] }
+        Self {
+            cols,
+            data: vec![0.0; rows * cols],
+        }
     }
     fn at(&mut self, r: usize, c: usize) -> &mut f64 {
         &mut self.data[r * self.cols + c]
@@ -116,7 +123,12 @@ fn compare(
         report.entries_checked += 1;
         report.max_abs_error = report.max_abs_error.max(err);
         if err > opts.abs_tol + opts.rel_tol * num.abs() {
-            report.mismatches.push(FdMismatch { row: r, col: c, analytic, finite_difference: num });
+            report.mismatches.push(FdMismatch {
+                row: r,
+                col: c,
+                analytic,
+                finite_difference: num,
+            });
         }
         if analytic == 0.0 && num.abs() <= opts.abs_tol {
             report.zero_declared.push((r, c));
@@ -127,7 +139,12 @@ fn compare(
         for c in 0..last_col {
             let num = fd.get(r, c);
             if !seen[r * cols + c] && num.abs() > opts.abs_tol {
-                report.outside_pattern.push(FdMismatch { row: r, col: c, analytic: 0.0, finite_difference: num });
+                report.outside_pattern.push(FdMismatch {
+                    row: r,
+                    col: c,
+                    analytic: 0.0,
+                    finite_difference: num,
+                });
             }
         }
     }
@@ -135,7 +152,11 @@ fn compare(
 }
 
 /// ∇f against central differences of f.
-pub fn check_gradient<P: Nlp + ?Sized>(nlp: &mut P, x: &[f64], opts: &FdOptions) -> Result<FdReport, EvalError> {
+pub fn check_gradient<P: Nlp + ?Sized>(
+    nlp: &mut P,
+    x: &[f64],
+    opts: &FdOptions,
+) -> Result<FdReport, EvalError> {
     let n = x.len();
     let mut grad = vec![0.0; n];
     nlp.gradient(x, true, &mut grad)?;
@@ -148,13 +169,21 @@ pub fn check_gradient<P: Nlp + ?Sized>(nlp: &mut P, x: &[f64], opts: &FdOptions)
 }
 
 /// Jacobian values against central differences of g, over the full matrix.
-pub fn check_jacobian<P: Nlp + ?Sized>(nlp: &mut P, x: &[f64], opts: &FdOptions) -> Result<FdReport, EvalError> {
+pub fn check_jacobian<P: Nlp + ?Sized>(
+    nlp: &mut P,
+    x: &[f64],
+    opts: &FdOptions,
+) -> Result<FdReport, EvalError> {
     let (n, m) = (x.len(), nlp.num_constraints());
     let pattern = nlp.jacobian_sparsity();
     let mut values = vec![0.0; pattern.nnz()];
     nlp.jacobian_values(x, true, &mut values)?;
     let fd = central_columns(x, m, opts, |xp, out| nlp.constraints(xp, true, out))?;
-    let declared: Vec<_> = pattern.entries().zip(&values).map(|((r, c), &v)| (r, c, v)).collect();
+    let declared: Vec<_> = pattern
+        .entries()
+        .zip(&values)
+        .map(|((r, c), &v)| (r, c, v))
+        .collect();
     Ok(compare(&fd, &declared, m, n, false, opts))
 }
 
@@ -188,7 +217,11 @@ pub fn check_hessian<P: Nlp + ?Sized>(
         Ok(())
     })?;
     // fd column j holds ∂(∇L)/∂x_j: entry (i, j) = H_ij; keep i ≥ j.
-    let declared: Vec<_> = pattern.entries().zip(&values).map(|((r, c), &v)| (r, c, v)).collect();
+    let declared: Vec<_> = pattern
+        .entries()
+        .zip(&values)
+        .map(|((r, c), &v)| (r, c, v))
+        .collect();
     Ok(compare(&fd, &declared, n, n, true, opts))
 }
 

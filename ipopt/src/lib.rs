@@ -17,7 +17,6 @@ mod callbacks;
 pub mod derivative_test;
 mod error;
 pub mod fd;
-pub mod test_problems;
 mod lock;
 mod nlp;
 mod observer;
@@ -26,6 +25,7 @@ mod solution;
 mod solver;
 mod sparsity;
 mod status;
+pub mod test_problems;
 mod validate;
 
 pub use error::{EvalError, FailedSolve, ProblemError, SolveError, StopReason};

@@ -36,8 +36,12 @@ pub trait Nlp {
     fn gradient(&mut self, x: &[f64], new_x: bool, grad: &mut [f64]) -> Result<(), EvalError>;
     fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError>;
     /// Values in the order of [`Nlp::jacobian_sparsity`].
-    fn jacobian_values(&mut self, x: &[f64], new_x: bool, values: &mut [f64])
-        -> Result<(), EvalError>;
+    fn jacobian_values(
+        &mut self,
+        x: &[f64],
+        new_x: bool,
+        values: &mut [f64],
+    ) -> Result<(), EvalError>;
     /// σ ∇²f + Σ λ_i ∇²g_i in the order of [`Nlp::hessian_sparsity`].
     fn hessian_values(
         &mut self,

@@ -76,7 +76,11 @@ impl OptionError {
 
 impl fmt::Display for OptionError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "option `{}` = {}: {}", self.name, self.value, self.reason)
+        write!(
+            f,
+            "option `{}` = {}: {}",
+            self.name, self.value, self.reason
+        )
     }
 }
 

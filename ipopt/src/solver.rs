@@ -91,16 +91,28 @@ impl Solver {
         if app.is_null() {
             return Err(ProblemError::CreateFailed);
         }
-        let mut solver = Self { app, options: Vec::new(), previous: None };
+        let mut solver = Self {
+            app,
+            options: Vec::new(),
+            previous: None,
+        };
         for (name, value) in [("sb", "yes"), ("option_file_name", "")] {
-            solver.set_option(name, value).map_err(|_| ProblemError::CreateFailed)?;
+            solver
+                .set_option(name, value)
+                .map_err(|_| ProblemError::CreateFailed)?;
         }
-        solver.set_option("print_level", 0).map_err(|_| ProblemError::CreateFailed)?;
+        solver
+            .set_option("print_level", 0)
+            .map_err(|_| ProblemError::CreateFailed)?;
         Ok(solver)
     }
 
     /// Sets an option now; Ipopt checks its name, type and range.
-    pub fn set_option(&mut self, name: &str, value: impl Into<OptionValue>) -> Result<(), OptionError> {
+    pub fn set_option(
+        &mut self,
+        name: &str,
+        value: impl Into<OptionValue>,
+    ) -> Result<(), OptionError> {
         let value = value.into();
         self.apply_option(name, &value)?;
         self.options.retain(|(n, _)| n != name);
@@ -139,7 +151,8 @@ impl Solver {
     /// Sets an option the solver itself manages; these names are known good.
     fn set_internal(&mut self, name: &str, value: &str) {
         let v = OptionValue::from(value);
-        self.apply_option(name, &v).unwrap_or_else(|e| panic!("internal option: {e}"));
+        self.apply_option(name, &v)
+            .unwrap_or_else(|e| panic!("internal option: {e}"));
     }
 
     fn user_option(&self, name: &str) -> Option<&OptionValue> {
@@ -183,9 +196,13 @@ impl Solver {
     }
 
     fn configure(&mut self, data: &ProblemData, warm: bool) {
-        let user_lbfgs = self.user_option("hessian_approximation")
-            == Some(&OptionValue::from("limited-memory"));
-        let hessian = if data.hess.is_none() || user_lbfgs { "limited-memory" } else { "exact" };
+        let user_lbfgs =
+            self.user_option("hessian_approximation") == Some(&OptionValue::from("limited-memory"));
+        let hessian = if data.hess.is_none() || user_lbfgs {
+            "limited-memory"
+        } else {
+            "exact"
+        };
         self.set_internal("hessian_approximation", hessian);
         self.set_internal("warm_start_init_point", if warm { "yes" } else { "no" });
     }
@@ -311,7 +328,14 @@ impl Buffers {
     }
 
     fn into_iterate(self, objective: f64) -> Iterate {
-        Iterate { x: self.x, g: self.g, lambda: self.lambda, z_l: self.z_l, z_u: self.z_u, objective }
+        Iterate {
+            x: self.x,
+            g: self.g,
+            lambda: self.lambda,
+            z_l: self.z_l,
+            z_u: self.z_u,
+            objective,
+        }
     }
 }
 
@@ -359,9 +383,11 @@ struct Outcome {
 impl Outcome {
     fn into_result(self) -> Result<Solution, SolveError> {
         match self.iterate {
-            Some(iterate) if self.status.is_success() => {
-                Ok(Solution { status: self.status, iterate, stats: self.stats })
-            }
+            Some(iterate) if self.status.is_success() => Ok(Solution {
+                status: self.status,
+                iterate,
+                stats: self.stats,
+            }),
             last_iterate => Err(SolveError::Failed(Box::new(FailedSolve {
                 status: self.status,
                 stop_reason: self.stop_reason,

@@ -33,7 +33,11 @@ impl Sparsity {
         col_idx: &[i32],
         lower_triangular: bool,
     ) -> Result<Self, ProblemError> {
-        let what = if lower_triangular { "hessian" } else { "jacobian" };
+        let what = if lower_triangular {
+            "hessian"
+        } else {
+            "jacobian"
+        };
         if row_idx.len() != col_idx.len() {
             return Err(ProblemError::Length {
                 what: format!("{what} column indices"),

@@ -101,8 +101,13 @@ mod tests {
 
     #[test]
     fn every_code_round_trips_and_unknown_is_kept() {
-        for code in [0, 1, 2, 3, 4, 5, 6, -1, -2, -3, -4, -10, -11, -12, -13, -100, -101, -102, -199] {
-            assert!(!matches!(Status::from_code(code), Status::Unknown(_)), "{code}");
+        for code in [
+            0, 1, 2, 3, 4, 5, 6, -1, -2, -3, -4, -10, -11, -12, -13, -100, -101, -102, -199,
+        ] {
+            assert!(
+                !matches!(Status::from_code(code), Status::Unknown(_)),
+                "{code}"
+            );
         }
         assert_eq!(Status::from_code(42), Status::Unknown(42));
         assert!(Status::SolveSucceeded.is_success());

@@ -14,7 +14,9 @@ fn dense_lower(n: usize) -> Sparsity {
 }
 
 fn dense(rows: usize, cols: usize) -> Sparsity {
-    let entries: Vec<_> = (0..rows).flat_map(|i| (0..cols).map(move |j| (i, j))).collect();
+    let entries: Vec<_> = (0..rows)
+        .flat_map(|i| (0..cols).map(move |j| (i, j)))
+        .collect();
     Sparsity::new(rows, cols, &entries).expect("dense pattern is valid")
 }
 
@@ -29,7 +31,10 @@ pub struct Hs071 {
 
 impl Default for Hs071 {
     fn default() -> Self {
-        Self { fixed_x1: None, x0: [1.0, 5.0, 5.0, 1.0] }
+        Self {
+            fixed_x1: None,
+            x0: [1.0, 5.0, 5.0, 1.0],
+        }
     }
 }
 
@@ -167,7 +172,14 @@ impl Nlp for Hs007 {
         v[1] = 2.0 * x[1];
         Ok(())
     }
-    fn hessian_values(&mut self, x: &[f64], _: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        _: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         let a = 1.0 + x[0] * x[0];
         v[0] = s * 2.0 * (1.0 - x[0] * x[0]) / (a * a) + l[0] * (4.0 + 12.0 * x[0] * x[0]);
         v[1] = 2.0 * l[0];
@@ -214,7 +226,14 @@ impl Nlp for Hs001 {
     fn jacobian_values(&mut self, _: &[f64], _: bool, _: &mut [f64]) -> Result<(), EvalError> {
         Ok(())
     }
-    fn hessian_values(&mut self, x: &[f64], _: bool, s: f64, _: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        _: bool,
+        s: f64,
+        _: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         v[0] = s * (1200.0 * x[0] * x[0] - 400.0 * x[1] + 2.0);
         v[1] = s * (-400.0 * x[0]);
         v[2] = s * 200.0;
@@ -268,7 +287,14 @@ impl Nlp for RangedQp {
         v.copy_from_slice(&[1.0, 1.0, 1.0, -1.0]);
         Ok(())
     }
-    fn hessian_values(&mut self, _: &[f64], _: bool, s: f64, _: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        _: &[f64],
+        _: bool,
+        s: f64,
+        _: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         v[0] = 2.0 * s;
         v[1] = 2.0 * s;
         Ok(())
@@ -318,7 +344,14 @@ impl Nlp for Infeasible {
         v[0] = 2.0 * x[0];
         Ok(())
     }
-    fn hessian_values(&mut self, _: &[f64], _: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        _: &[f64],
+        _: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         v[0] = 2.0 * s + 2.0 * l[0];
         Ok(())
     }

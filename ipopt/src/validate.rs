@@ -52,10 +52,25 @@ pub(crate) fn collect<P: Nlp + ?Sized>(nlp: &P) -> Result<ProblemData, ProblemEr
     if let Some(s) = &scaling {
         check_scaling(s, n, m)?;
     }
-    Ok(ProblemData { n, m, x_l, x_u, g_l, g_u, x0, jac, hess, scaling })
+    Ok(ProblemData {
+        n,
+        m,
+        x_l,
+        x_u,
+        g_l,
+        g_u,
+        x0,
+        jac,
+        hess,
+        scaling,
+    })
 }
 
-fn check_bounds(what: &'static str, lower: &mut [f64], upper: &mut [f64]) -> Result<(), ProblemError> {
+fn check_bounds(
+    what: &'static str,
+    lower: &mut [f64],
+    upper: &mut [f64],
+) -> Result<(), ProblemError> {
     for (index, (lo, up)) in lower.iter_mut().zip(upper.iter_mut()).enumerate() {
         for value in [*lo, *up] {
             if value.is_nan() {
@@ -63,13 +78,26 @@ fn check_bounds(what: &'static str, lower: &mut [f64], upper: &mut [f64]) -> Res
             }
         }
         if *lo == f64::INFINITY {
-            return Err(ProblemError::InfiniteBound { what, index, value: *lo });
+            return Err(ProblemError::InfiniteBound {
+                what,
+                index,
+                value: *lo,
+            });
         }
         if *up == f64::NEG_INFINITY {
-            return Err(ProblemError::InfiniteBound { what, index, value: *up });
+            return Err(ProblemError::InfiniteBound {
+                what,
+                index,
+                value: *up,
+            });
         }
         if lo > up {
-            return Err(ProblemError::InvertedBounds { what, index, lower: *lo, upper: *up });
+            return Err(ProblemError::InvertedBounds {
+                what,
+                index,
+                lower: *lo,
+                upper: *up,
+            });
         }
         *lo = lo.max(-IPOPT_INFINITY);
         *up = up.min(IPOPT_INFINITY);
@@ -79,7 +107,11 @@ fn check_bounds(what: &'static str, lower: &mut [f64], upper: &mut [f64]) -> Res
 
 pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), ProblemError> {
     match values.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(ProblemError::NotFinite { what, index, value: values[index] }),
+        Some(index) => Err(ProblemError::NotFinite {
+            what,
+            index,
+            value: values[index],
+        }),
         None => Ok(()),
     }
 }
@@ -88,7 +120,11 @@ fn check_len(what: &str, expected: usize, actual: usize) -> Result<(), ProblemEr
     if expected == actual {
         Ok(())
     } else {
-        Err(ProblemError::Length { what: what.to_owned(), expected, actual })
+        Err(ProblemError::Length {
+            what: what.to_owned(),
+            expected,
+            actual,
+        })
     }
 }
 
@@ -121,7 +157,11 @@ pub(crate) fn check_warm_start(w: &WarmStart, n: usize, m: usize) -> Result<(), 
     check_finite("warm start z_u", &w.z_u)?;
     for (what, z) in [("warm start z_l", &w.z_l), ("warm start z_u", &w.z_u)] {
         if let Some(index) = z.iter().position(|&v| v < 0.0) {
-            return Err(ProblemError::Negative { what, index, value: z[index] });
+            return Err(ProblemError::Negative {
+                what,
+                index,
+                value: z[index],
+            });
         }
     }
     Ok(())

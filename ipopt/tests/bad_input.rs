@@ -77,7 +77,14 @@ impl Nlp for Broken {
     fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), EvalError> {
         self.inner.jacobian_values(x, n, v)
     }
-    fn hessian_values(&mut self, x: &[f64], n: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        n: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.inner.hessian_values(x, n, s, l, v)
     }
 }
@@ -96,50 +103,153 @@ fn problem_error(mut p: Broken) -> ProblemError {
 
 #[test]
 fn nan_bounds_and_start_points() {
-    let e = problem_error(Broken { x_l: Some((2, f64::NAN)), ..Default::default() });
-    assert!(matches!(e, ProblemError::NotFinite { what: "variable bounds", index: 2, .. }), "{e}");
-    let e = problem_error(Broken { g_l: Some((1, f64::NAN)), ..Default::default() });
-    assert!(matches!(e, ProblemError::NotFinite { what: "constraint bounds", index: 1, .. }), "{e}");
-    let e = problem_error(Broken { x0: Some((3, f64::NAN)), ..Default::default() });
-    assert!(matches!(e, ProblemError::NotFinite { what: "initial point", index: 3, .. }), "{e}");
-    let e = problem_error(Broken { x0: Some((0, f64::INFINITY)), ..Default::default() });
-    assert!(matches!(e, ProblemError::NotFinite { what: "initial point", .. }), "{e}");
+    let e = problem_error(Broken {
+        x_l: Some((2, f64::NAN)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            ProblemError::NotFinite {
+                what: "variable bounds",
+                index: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = problem_error(Broken {
+        g_l: Some((1, f64::NAN)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            ProblemError::NotFinite {
+                what: "constraint bounds",
+                index: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = problem_error(Broken {
+        x0: Some((3, f64::NAN)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            ProblemError::NotFinite {
+                what: "initial point",
+                index: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = problem_error(Broken {
+        x0: Some((0, f64::INFINITY)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            ProblemError::NotFinite {
+                what: "initial point",
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]
 fn infinite_bounds_on_the_wrong_side() {
-    let e = problem_error(Broken { x_l: Some((1, f64::INFINITY)), ..Default::default() });
-    assert!(matches!(e, ProblemError::InfiniteBound { index: 1, .. }), "{e}");
-    let e = problem_error(Broken { x_u: Some((1, f64::NEG_INFINITY)), ..Default::default() });
-    assert!(matches!(e, ProblemError::InfiniteBound { index: 1, .. }), "{e}");
+    let e = problem_error(Broken {
+        x_l: Some((1, f64::INFINITY)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(e, ProblemError::InfiniteBound { index: 1, .. }),
+        "{e}"
+    );
+    let e = problem_error(Broken {
+        x_u: Some((1, f64::NEG_INFINITY)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(e, ProblemError::InfiniteBound { index: 1, .. }),
+        "{e}"
+    );
 }
 
 #[test]
 fn unwritten_bounds_are_caught() {
-    let e = problem_error(Broken { skip_bounds: true, ..Default::default() });
-    assert!(matches!(e, ProblemError::NotFinite { what: "variable bounds", index: 0, .. }), "{e}");
+    let e = problem_error(Broken {
+        skip_bounds: true,
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            ProblemError::NotFinite {
+                what: "variable bounds",
+                index: 0,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]
 fn inverted_bounds() {
-    let e = problem_error(Broken { x_l: Some((0, 6.0)), ..Default::default() });
-    assert!(matches!(e, ProblemError::InvertedBounds { index: 0, .. }), "{e}");
-    let e = problem_error(Broken { g_l: Some((1, 41.0)), ..Default::default() });
-    assert!(matches!(e, ProblemError::InvertedBounds { what: "constraint bounds", .. }), "{e}");
+    let e = problem_error(Broken {
+        x_l: Some((0, 6.0)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(e, ProblemError::InvertedBounds { index: 0, .. }),
+        "{e}"
+    );
+    let e = problem_error(Broken {
+        g_l: Some((1, 41.0)),
+        ..Default::default()
+    });
+    assert!(
+        matches!(
+            e,
+            ProblemError::InvertedBounds {
+                what: "constraint bounds",
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]
 fn wrong_pattern_shape() {
     // A Jacobian pattern declared for 3 rows while m = 2.
-    let e = problem_error(Broken { jac: Some(vec![(5, 0)]), ..Default::default() });
+    let e = problem_error(Broken {
+        jac: Some(vec![(5, 0)]),
+        ..Default::default()
+    });
     assert!(matches!(e, ProblemError::Length { .. }), "{e}");
-    let e = problem_error(Broken { hess: Some(vec![(0, 0)]), ..Default::default() });
+    let e = problem_error(Broken {
+        hess: Some(vec![(0, 0)]),
+        ..Default::default()
+    });
     assert!(matches!(e, ProblemError::Length { .. }), "{e}");
 }
 
 #[test]
 fn no_variables() {
-    let e = problem_error(Broken { n: Some(0), ..Default::default() });
+    let e = problem_error(Broken {
+        n: Some(0),
+        ..Default::default()
+    });
     assert_eq!(e, ProblemError::NoVariables);
 }
 
@@ -159,13 +269,24 @@ fn bad_warm_starts() {
     let mut p = Hs071::default();
     let good = solver.solve(&mut p).unwrap().warm_start();
     let cases = [
-        WarmStart { x: vec![1.0; 3], ..good.clone() },
-        WarmStart { lambda: vec![f64::NAN, 0.0], ..good.clone() },
-        WarmStart { z_l: vec![-1.0, 0.0, 0.0, 0.0], ..good.clone() },
+        WarmStart {
+            x: vec![1.0; 3],
+            ..good.clone()
+        },
+        WarmStart {
+            lambda: vec![f64::NAN, 0.0],
+            ..good.clone()
+        },
+        WarmStart {
+            z_l: vec![-1.0, 0.0, 0.0, 0.0],
+            ..good.clone()
+        },
     ];
     for ws in &cases {
         let r = solver.solve_with(&mut p, SolveControl::new().warm_start(ws));
         assert!(matches!(r, Err(SolveError::Problem(_))), "{r:?}");
     }
-    assert!(solver.solve_with(&mut p, SolveControl::new().warm_start(&good)).is_ok());
+    assert!(solver
+        .solve_with(&mut p, SolveControl::new().warm_start(&good))
+        .is_ok());
 }

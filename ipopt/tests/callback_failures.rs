@@ -33,7 +33,13 @@ struct Faulty {
 
 impl Faulty {
     fn new(at: Where, how: How, after: usize) -> Self {
-        Self { inner: Hs071::default(), at, how, after, calls: 0 }
+        Self {
+            inner: Hs071::default(),
+            at,
+            how,
+            after,
+            calls: 0,
+        }
     }
 
     fn fault(&mut self, here: Where, out: &mut [f64]) -> Result<(), EvalError> {
@@ -94,7 +100,14 @@ impl Nlp for Faulty {
         self.inner.jacobian_values(x, n, v)?;
         self.fault(Where::Jac, v)
     }
-    fn hessian_values(&mut self, x: &[f64], n: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        n: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.inner.hessian_values(x, n, s, l, v)?;
         self.fault(Where::Hess, v)
     }
@@ -134,7 +147,10 @@ fn panics_resume_in_the_caller_and_the_solver_survives() {
             let mut p = Faulty::new(at, How::Panic, after);
             let caught = catch_unwind(AssertUnwindSafe(|| solver.solve(&mut p)));
             let payload = caught.expect_err("the panic must reach the caller");
-            let msg = payload.downcast_ref::<String>().cloned().unwrap_or_default();
+            let msg = payload
+                .downcast_ref::<String>()
+                .cloned()
+                .unwrap_or_default();
             assert!(msg.contains("boom"), "{msg}");
             // Panicked exactly once: no callback ran after the panic.
             assert_eq!(p.calls, after + 1, "{at:?}");
@@ -153,7 +169,10 @@ fn observer_panic_and_stop() {
         Control::Continue
     };
     let caught = catch_unwind(AssertUnwindSafe(|| {
-        solver.solve_with(&mut Hs071::default(), SolveControl::new().observer(&mut obs))
+        solver.solve_with(
+            &mut Hs071::default(),
+            SolveControl::new().observer(&mut obs),
+        )
     }));
     assert!(caught.is_err());
     assert_next_solve_works(&mut solver);
@@ -168,7 +187,10 @@ fn observer_panic_and_stop() {
         }
     };
     let err = solver
-        .solve_with(&mut Hs071::default(), SolveControl::new().observer(&mut stop_at_3))
+        .solve_with(
+            &mut Hs071::default(),
+            SolveControl::new().observer(&mut stop_at_3),
+        )
         .unwrap_err();
     assert_eq!(err.stop_reason(), Some(StopReason::Observer));
     assert_eq!(err.status(), Some(ipopt::Status::UserRequestedStop));

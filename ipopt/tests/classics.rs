@@ -22,15 +22,24 @@ fn hs071_exact_hessian_reaches_published_optimum() {
         assert!((x - x_opt).abs() < 1e-3, "{x} vs {x_opt}");
     }
     // Constraints at the solution: product ≥ 25 active, Σx² = 40.
-    assert!((sol.iterate.g[0] - 25.0).abs() < 1e-6, "{}", sol.iterate.g[0]);
-    assert!((sol.iterate.g[1] - 40.0).abs() < 1e-8, "{}", sol.iterate.g[1]);
+    assert!(
+        (sol.iterate.g[0] - 25.0).abs() < 1e-6,
+        "{}",
+        sol.iterate.g[0]
+    );
+    assert!(
+        (sol.iterate.g[1] - 40.0).abs() < 1e-8,
+        "{}",
+        sol.iterate.g[1]
+    );
     assert!(sol.stats.iterations > 3 && sol.stats.iterations < 30);
 }
 
 #[test]
 fn hs071_lbfgs_reaches_same_optimum() {
     let mut s = solver();
-    s.set_option("hessian_approximation", "limited-memory").unwrap();
+    s.set_option("hessian_approximation", "limited-memory")
+        .unwrap();
     let sol = s.solve(&mut Hs071::default()).unwrap();
     assert_close(sol.objective(), Hs071::OPTIMUM, 1e-7);
 }
@@ -45,9 +54,16 @@ fn hs071_warm_resolve_takes_fewer_iterations_and_reoptimizes() {
     s.set_option("warm_start_bound_push", 1e-9).unwrap();
     s.set_option("warm_start_mult_bound_push", 1e-9).unwrap();
     let ws = cold.warm_start();
-    let warm = s.solve_with(&mut p, SolveControl::new().warm_start(&ws)).unwrap();
+    let warm = s
+        .solve_with(&mut p, SolveControl::new().warm_start(&ws))
+        .unwrap();
     assert!(warm.stats.reoptimized);
-    assert!(warm.stats.iterations < cold.stats.iterations, "{} vs {}", warm.stats.iterations, cold.stats.iterations);
+    assert!(
+        warm.stats.iterations < cold.stats.iterations,
+        "{} vs {}",
+        warm.stats.iterations,
+        cold.stats.iterations
+    );
     assert_close(warm.objective(), cold.objective(), 1e-9);
 }
 
@@ -90,7 +106,10 @@ fn ranged_rows_active_at_upper_ends() {
 
 #[test]
 fn fixed_variable_keeps_its_value_and_the_optimum() {
-    let mut p = Hs071 { fixed_x1: Some(1.0), ..Hs071::default() };
+    let mut p = Hs071 {
+        fixed_x1: Some(1.0),
+        ..Hs071::default()
+    };
     let sol = solver().solve(&mut p).unwrap();
     assert_eq!(sol.x()[0], 1.0);
     assert_close(sol.objective(), Hs071::OPTIMUM, 1e-7);
@@ -99,7 +118,11 @@ fn fixed_variable_keeps_its_value_and_the_optimum() {
 #[test]
 fn locally_infeasible_problem_is_an_error_not_a_solution() {
     let err = solver().solve(&mut Infeasible).unwrap_err();
-    assert_eq!(err.status(), Some(Status::InfeasibleProblemDetected), "{err}");
+    assert_eq!(
+        err.status(),
+        Some(Status::InfeasibleProblemDetected),
+        "{err}"
+    );
     let failed = err.failed().unwrap();
     assert!(failed.last_iterate.is_some());
     // The solver is still usable.

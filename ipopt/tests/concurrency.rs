@@ -21,7 +21,11 @@ fn eight_threads_times_many_solves_all_correct() {
                     } else {
                         solver.solve(&mut Hs007).unwrap().objective()
                     };
-                    let expected = if (t + k) % 2 == 0 { Hs071::OPTIMUM } else { Hs007::OPTIMUM };
+                    let expected = if (t + k) % 2 == 0 {
+                        Hs071::OPTIMUM
+                    } else {
+                        Hs007::OPTIMUM
+                    };
                     assert!((sol - expected).abs() < 1e-6, "thread {t} solve {k}: {sol}");
                     ok += 1;
                 }
@@ -29,7 +33,10 @@ fn eight_threads_times_many_solves_all_correct() {
             })
         })
         .collect();
-    let total: usize = handles.into_iter().map(|h| h.join().expect("no thread panicked")).sum();
+    let total: usize = handles
+        .into_iter()
+        .map(|h| h.join().expect("no thread panicked"))
+        .sum();
     assert_eq!(total, 8 * solves_per_thread);
 }
 
@@ -51,7 +58,11 @@ fn solvers_kept_per_thread_reoptimize_concurrently() {
         })
         .collect();
     for h in handles {
-        assert_eq!(h.join().unwrap(), 49, "every solve after the first re-optimises");
+        assert_eq!(
+            h.join().unwrap(),
+            49,
+            "every solve after the first re-optimises"
+        );
     }
 }
 
@@ -86,7 +97,9 @@ impl Nlp for Nesting {
     fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
         if self.nested_objective.is_none() {
             let mut solver = Solver::new().map_err(|e| EvalError(e.to_string()))?;
-            let s = solver.solve(&mut Hs071::default()).map_err(|e| EvalError(e.to_string()))?;
+            let s = solver
+                .solve(&mut Hs071::default())
+                .map_err(|e| EvalError(e.to_string()))?;
             self.nested_objective = Some(s.objective());
         }
         self.inner.objective(x, n)
@@ -100,14 +113,24 @@ impl Nlp for Nesting {
     fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), EvalError> {
         self.inner.jacobian_values(x, n, v)
     }
-    fn hessian_values(&mut self, x: &[f64], n: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        n: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.inner.hessian_values(x, n, s, l, v)
     }
 }
 
 #[test]
 fn nested_solve_inside_a_callback_does_not_deadlock() {
-    let mut p = Nesting { inner: Hs007, nested_objective: None };
+    let mut p = Nesting {
+        inner: Hs007,
+        nested_objective: None,
+    };
     let outer = Solver::new().unwrap().solve(&mut p).unwrap();
     assert!((outer.objective() - Hs007::OPTIMUM).abs() < 1e-8);
     let nested = p.nested_objective.unwrap();

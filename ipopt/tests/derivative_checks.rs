@@ -56,7 +56,14 @@ impl Nlp for Wrong {
         v.copy_from_slice(&full[..v.len()]);
         Ok(())
     }
-    fn hessian_values(&mut self, x: &[f64], n: bool, s: f64, l: &[f64], v: &mut [f64]) -> Result<(), EvalError> {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        n: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
         self.inner.hessian_values(x, n, s, l, v)?;
         if self.bad_hessian {
             v[4] += 0.5;
@@ -66,7 +73,12 @@ impl Nlp for Wrong {
 }
 
 fn wrong(bad_value: bool, drop_entry: bool, bad_hessian: bool) -> Wrong {
-    Wrong { inner: Hs071::default(), bad_value, drop_entry, bad_hessian }
+    Wrong {
+        inner: Hs071::default(),
+        bad_value,
+        drop_entry,
+        bad_hessian,
+    }
 }
 
 const X: [f64; 4] = [1.5, 4.0, 3.5, 1.2];
@@ -74,7 +86,9 @@ const X: [f64; 4] = [1.5, 4.0, 3.5, 1.2];
 #[test]
 fn fd_finds_wrong_value_and_missing_entry() {
     let opts = FdOptions::default();
-    assert!(check_jacobian(&mut wrong(false, false, false), &X, &opts).unwrap().passed());
+    assert!(check_jacobian(&mut wrong(false, false, false), &X, &opts)
+        .unwrap()
+        .passed());
     let r = check_jacobian(&mut wrong(true, false, false), &X, &opts).unwrap();
     assert_eq!(r.mismatches.len(), 1);
     assert_eq!((r.mismatches[0].row, r.mismatches[0].col), (1, 1));

@@ -44,7 +44,9 @@ fn deadline_stops_the_solve() {
         std::thread::sleep(Duration::from_millis(20));
         Control::Continue
     };
-    let control = SolveControl::new().deadline(Duration::from_millis(50)).observer(&mut slow);
+    let control = SolveControl::new()
+        .deadline(Duration::from_millis(50))
+        .observer(&mut slow);
     let err = s.solve_with(&mut Hs071::default(), control).unwrap_err();
     assert_eq!(err.stop_reason(), Some(StopReason::Deadline));
     assert_eq!(err.status(), Some(Status::UserRequestedStop));
@@ -70,9 +72,13 @@ fn stop_token_stops_the_solve_from_another_thread() {
         }
         Control::Continue
     };
-    let control = SolveControl::new().stop_token(token.clone()).observer(&mut obs);
+    let control = SolveControl::new()
+        .stop_token(token.clone())
+        .observer(&mut obs);
     let err = s.solve_with(&mut Hs071::default(), control).unwrap_err();
     assert_eq!(err.stop_reason(), Some(StopReason::StopToken));
     token.reset();
-    assert!(s.solve_with(&mut Hs071::default(), SolveControl::new().stop_token(token)).is_ok());
+    assert!(s
+        .solve_with(&mut Hs071::default(), SolveControl::new().stop_token(token))
+        .is_ok());
 }

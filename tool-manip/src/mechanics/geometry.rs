@@ -76,7 +76,7 @@ struct World {
     pads: [Vector2<f64>; 2],
 }
 
-fn world(p: &ModelParams, z: &[f64]) -> World {
+fn world(p: &ModelParams, z: &[f64; NV]) -> World {
     let rot_o = Rotation2::new(z[TH_O]);
     let rot_t = Rotation2::new(z[TH_T]);
     let pivot = Vector2::zeros();
@@ -94,7 +94,7 @@ fn world(p: &ModelParams, z: &[f64]) -> World {
 }
 
 /// World-frame points of knot `z` (only the angles are used).
-pub fn knot_points(p: &ModelParams, z: &[f64]) -> KnotPoints {
+pub fn knot_points(p: &ModelParams, z: &[f64; NV]) -> KnotPoints {
     let w = world(p, z);
     KnotPoints {
         pivot_m: arr(w.pivot),
@@ -118,10 +118,9 @@ fn net_wrench(loads: &[(Vector2<f64>, Vector2<f64>)]) -> ([f64; 2], [f64; 2]) {
     (arr(force), REFERENCE_POINTS_M.map(moment_about))
 }
 
-/// Balance of object and tool at knot `z` (`z.len() >= NV`), with the gripper force split
+/// Balance of object and tool at knot `z`, with the gripper force split
 /// equally between the pad points C1, C2 and no grasp moment (the paper's model).
-pub fn balance_residuals(p: &ModelParams, z: &[f64]) -> BalanceResiduals {
-    debug_assert!(z.len() >= NV);
+pub fn balance_residuals(p: &ModelParams, z: &[f64; NV]) -> BalanceResiduals {
     let w = world(p, z);
     let g = p.gravity_mps2;
     let floor = Vector2::new(z[F_AX], z[F_AY]);

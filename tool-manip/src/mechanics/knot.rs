@@ -51,7 +51,8 @@ pub const HESSIAN_STRUCTURE: [(usize, usize); NNZ_HESS] = [
     (U_Y, U_Y),
 ];
 
-/// Precomputed constants and the static sparsity of one knot.
+/// Precomputed constants and the static sparsity of one knot. Build once per parameter set;
+/// the evaluation methods take the knot's [`NV`] variables in the order of `TH_O`..`U_Y`.
 #[derive(Clone, Debug)]
 pub struct KnotModel {
     width_m: f64,
@@ -89,6 +90,12 @@ struct Eval {
     /// Tool force at B in Σ_V.
     fv_x: f64,
     fv_y: f64,
+    /// World tool force on the object F_B = R(θ_T)(f_t, f_n).
+    fb_x: f64,
+    fb_y: f64,
+    /// World gripper force on the tool F_G = R(θ_G)(u_x, u_y).
+    fg_x: f64,
+    fg_y: f64,
     f_t: f64,
     f_n: f64,
 }
@@ -166,7 +173,7 @@ impl KnotModel {
         let c_e = (s_d - c_d) * FRAC_1_SQRT_2;
         let s_e = -(s_d + c_d) * FRAC_1_SQRT_2;
         let (w, h) = (self.width_m, self.height_m);
-        let (f_t, f_n) = (z[F_T], z[F_N]);
+        let (f_t, f_n, u_x, u_y) = (z[F_T], z[F_N], z[U_X], z[U_Y]);
         Eval {
             c_o,
             s_o,
@@ -180,6 +187,10 @@ impl KnotModel {
             arm_b: w * c_d + h * s_d,
             fv_x: c_e * f_t - s_e * f_n,
             fv_y: s_e * f_t + c_e * f_n,
+            fb_x: c_t * f_t - s_t * f_n,
+            fb_y: s_t * f_t + c_t * f_n,
+            fg_x: c_g * u_x - s_g * u_y,
+            fg_y: s_g * u_x + c_g * u_y,
             f_t,
             f_n,
         }
@@ -191,23 +202,20 @@ impl KnotModel {
         self.object_weight_n * (c_x * e.c_o - c_y * e.s_o)
     }
 
-    /// Row values g(z): equalities are 0 at a solution, I1-I6 ≤ 0, G1 = δ.
+    /// Row values g(z) of knot `z` (length ≥ [`NV`]) into `out` (length ≥ [`NR`]):
+    /// equalities are 0 at a solution, I1-I6 ≤ 0, G1 = δ. Panics on shorter slices.
     pub fn rows(&self, z: &[f64], out: &mut [f64]) {
+        debug_assert!(z.len() >= NV && out.len() >= NR);
         let e = self.eval(z);
-        let (f_t, f_n, u_x, u_y) = (e.f_t, e.f_n, z[U_X], z[U_Y]);
-        // World tool force on the object F_B and gripper force on the tool F_G.
-        let fb_x = e.c_t * f_t - e.s_t * f_n;
-        let fb_y = e.s_t * f_t + e.c_t * f_n;
-        let fg_x = e.c_g * u_x - e.s_g * u_y;
-        let fg_y = e.s_g * u_x + e.c_g * u_y;
+        let (f_t, f_n, fb_x, fb_y) = (e.f_t, e.f_n, e.fb_x, e.fb_y);
         let [s_x, s_y] = self.tool_grasp_m;
         let [v_x, v_y] = self.grasp_to_com_m;
         let rho = self.vertex_rho;
         out[ROW_E1] = z[F_AX] + fb_x;
         out[ROW_E2] = z[F_AY] + fb_y - self.object_weight_n;
         out[ROW_E3] = f_t * e.arm_a + f_n * e.arm_b - self.object_gravity_moment(&e);
-        out[ROW_E4] = fg_x - fb_x;
-        out[ROW_E5] = fg_y - fb_y - self.tool_weight_n;
+        out[ROW_E4] = e.fg_x - fb_x;
+        out[ROW_E5] = e.fg_y - fb_y - self.tool_weight_n;
         out[ROW_E6] = s_x * f_n - s_y * f_t - self.tool_weight_n * (e.c_t * v_x - e.s_t * v_y);
         out[ROW_E7] = z[TH_T] - z[TH_G] - self.grasp_offset_rad;
         out[ROW_I1] = z[F_AX] - self.floor_mu * z[F_AY];
@@ -219,8 +227,9 @@ impl KnotModel {
         out[ROW_G1] = z[TH_T] - z[TH_O];
     }
 
-    /// Jacobian values in [`Self::jacobian_structure`] order.
+    /// Jacobian values in [`Self::jacobian_structure`] order; `out.len()` must equal its length.
     pub fn jacobian_values(&self, z: &[f64], out: &mut [f64]) {
+        debug_assert_eq!(out.len(), self.jac_structure.len());
         let full = self.jacobian_full(z);
         let kept = full
             .iter()
@@ -236,16 +245,13 @@ impl KnotModel {
     fn jacobian_full(&self, z: &[f64]) -> [f64; NNZ_JAC_MAX] {
         let e = self.eval(z);
         let (c_t, s_t, c_g, s_g, c_e, s_e) = (e.c_t, e.s_t, e.c_g, e.s_g, e.c_e, e.s_e);
-        let (f_t, f_n, u_x, u_y) = (e.f_t, e.f_n, z[U_X], z[U_Y]);
+        let (f_t, f_n) = (e.f_t, e.f_n);
         let [c_x, c_y] = self.object_com_m;
         let [s_x, s_y] = self.tool_grasp_m;
         let [v_x, v_y] = self.grasp_to_com_m;
         let (mu_a, mu_b, rho) = (self.floor_mu, self.tool_mu, self.vertex_rho);
         // ∂F_B/∂θ_T = (−F_B,y, F_B,x); ∂F_G/∂θ_G = (−F_G,y, F_G,x).
-        let fb_x = c_t * f_t - s_t * f_n;
-        let fb_y = s_t * f_t + c_t * f_n;
-        let fg_x = c_g * u_x - s_g * u_y;
-        let fg_y = s_g * u_x + c_g * u_y;
+        let (fb_x, fb_y, fg_x, fg_y) = (e.fb_x, e.fb_y, e.fg_x, e.fg_y);
         let e3_t = f_t * e.arm_b - f_n * e.arm_a;
         let e3_o = -e3_t + self.object_weight_n * (c_x * e.s_o + c_y * e.c_o);
         let i5_t = -e.fv_y - rho * e.fv_x;
@@ -279,17 +285,16 @@ impl KnotModel {
     }
 
     /// Σ_i λ_i ∇² row_i in [`HESSIAN_STRUCTURE`] order; overwrites `out` (u diagonal gets 0).
+    /// `lambda` has one multiplier per row ([`NR`]); `out` has [`NNZ_HESS`] slots.
     pub fn hessian_values(&self, z: &[f64], lambda: &[f64], out: &mut [f64]) {
+        debug_assert!(z.len() >= NV && lambda.len() >= NR && out.len() >= NNZ_HESS);
         let e = self.eval(z);
         let (c_t, s_t, c_g, s_g, c_e, s_e) = (e.c_t, e.s_t, e.c_g, e.s_g, e.c_e, e.s_e);
-        let (f_t, f_n, u_x, u_y) = (e.f_t, e.f_n, z[U_X], z[U_Y]);
+        let (f_t, f_n) = (e.f_t, e.f_n);
         let [v_x, v_y] = self.grasp_to_com_m;
         let rho = self.vertex_rho;
         let l = |row: usize| lambda[row];
-        let fb_x = c_t * f_t - s_t * f_n;
-        let fb_y = s_t * f_t + c_t * f_n;
-        let fg_x = c_g * u_x - s_g * u_y;
-        let fg_y = s_g * u_x + c_g * u_y;
+        let (fb_x, fb_y, fg_x, fg_y) = (e.fb_x, e.fb_y, e.fg_x, e.fg_y);
         let i5 = e.fv_x - rho * e.fv_y;
         let i6 = -e.fv_x - rho * e.fv_y;
         // E3's force-moment term and the vertex-cone terms depend on δ only, so their
@@ -321,6 +326,8 @@ impl KnotModel {
 }
 
 #[cfg(test)]
+// Dense (row, var) loops read like the math they check.
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::super::testing::{all_scenarios, random_state, XorShift};
     use super::*;

@@ -29,23 +29,23 @@ pub const NV: usize = 9;
 pub const NR: usize = 14;
 
 // Variable order within a knot (MODEL.md §2.4).
-/// θ_O: object angle [rad].
+/// θ_O: object angle (rad).
 pub const TH_O: usize = 0;
-/// θ_T: tool contact-frame angle [rad].
+/// θ_T: tool contact-frame angle (rad).
 pub const TH_T: usize = 1;
-/// θ_G: gripper angle [rad].
+/// θ_G: gripper angle (rad).
 pub const TH_G: usize = 2;
-/// f_Ax: floor force on the object at A, world x [N].
+/// f_Ax: floor force on the object at A, world x (N).
 pub const F_AX: usize = 3;
-/// f_Ay: floor force on the object at A, world y [N].
+/// f_Ay: floor force on the object at A, world y (N).
 pub const F_AY: usize = 4;
-/// f_t: tool force on the object at B, along x_T [N].
+/// f_t: tool force on the object at B, along x_T (N).
 pub const F_T: usize = 5;
-/// f_n: tool force on the object at B, along y_T [N].
+/// f_n: tool force on the object at B, along y_T (N).
 pub const F_N: usize = 6;
-/// u_x: gripper force on the tool, along x_G [N].
+/// u_x: gripper force on the tool, along x_G (N).
 pub const U_X: usize = 7;
-/// u_y: gripper force on the tool, along y_G [N].
+/// u_y: gripper force on the tool, along y_G (N).
 pub const U_Y: usize = 8;
 
 /// Short variable names, indexed by the constants above.

@@ -57,7 +57,7 @@ pub fn static_knot(
     let rhs_e3 = p.object_mass_kg * g * (c_x * c_o - c_y * s_o);
     let det = -s_y * arm_b - s_x * arm_a;
     let scale = s_x.hypot(s_y) * w.hypot(h);
-    if !(det.abs() > SINGULAR_REL * scale) {
+    if det.is_nan() || det.abs() <= SINGULAR_REL * scale {
         return Err(StaticsError::Singular { det, delta_rad });
     }
     let f_t = (rhs_e6 * arm_b - s_x * rhs_e3) / det;

@@ -304,8 +304,16 @@ mod tests {
         assert_eq!(o7.com_m, [0.015, 0.11]);
         assert_eq!(object("O11").unwrap().com_m, [0.035, 0.045]);
         assert_eq!(object("O12").unwrap().com_m, [0.035, 0.06]);
-        assert!(close(object("O1").unwrap().goal_theta_o_rad, 60f64.to_radians(), 1e-15));
-        assert!(close(object("O4").unwrap().goal_theta_o_rad, 30f64.to_radians(), 1e-15));
+        assert!(close(
+            object("O1").unwrap().goal_theta_o_rad,
+            60f64.to_radians(),
+            1e-15
+        ));
+        assert!(close(
+            object("O4").unwrap().goal_theta_o_rad,
+            30f64.to_radians(),
+            1e-15
+        ));
         assert_eq!(floor("S4").unwrap().mu, 0.9);
         assert_eq!(floor("S1").unwrap().mu, 0.35);
     }
@@ -313,24 +321,39 @@ mod tests {
     #[test]
     fn tool_geometry_matches_model_md() {
         let t1 = tool("T1").unwrap();
-        assert_eq!((t1.grasp_m, t1.com_m, t1.gamma_rad), ([0.0, -0.20], [0.0, -0.15], 0.0));
+        assert_eq!(
+            (t1.grasp_m, t1.com_m, t1.gamma_rad),
+            ([0.0, -0.20], [0.0, -0.15], 0.0)
+        );
         let t2 = tool("T2").unwrap();
         assert!(close(t2.grasp_m[0], -0.0347, 1e-4) && close(t2.grasp_m[1], -0.1970, 1e-4));
         assert!(close(t2.com_m[0], -0.15 * 10f64.to_radians().sin(), 1e-15));
         assert!(close(t2.gamma_rad, 10f64.to_radians(), 1e-15));
         assert_eq!((t2.mu, t2.mass_kg, t2.tip_width_m), (0.6, 0.05, 0.010));
         let t3 = tool("T3").unwrap();
-        assert_eq!((t3.grasp_m, t3.com_m, t3.mass_kg, t3.mu), ([0.0, -0.10], [0.0, -0.10], 0.03, 0.4));
+        assert_eq!(
+            (t3.grasp_m, t3.com_m, t3.mass_kg, t3.mu),
+            ([0.0, -0.10], [0.0, -0.10], 0.03, 0.4)
+        );
         let t4 = tool("T4").unwrap();
-        assert_eq!((t4.grasp_m, t4.com_m, t4.mass_kg, t4.mu), ([0.0, -0.15], [0.0, -0.10], 0.08, 0.8));
+        assert_eq!(
+            (t4.grasp_m, t4.com_m, t4.mass_kg, t4.mu),
+            ([0.0, -0.15], [0.0, -0.10], 0.08, 0.8)
+        );
         assert_eq!(t4.tip_width_m, 0.040);
     }
 
     #[test]
     fn start_friction_column_matches_model_md() {
-        let table = [0.33, 0.33, 0.35, 0.19, 0.50, 0.14, 0.07, 0.28, 0.25, 0.33, 0.35, 0.23];
+        let table = [
+            0.33, 0.33, 0.35, 0.19, 0.50, 0.14, 0.07, 0.28, 0.25, 0.33, 0.35, 0.23,
+        ];
         for (o, expected) in objects().iter().zip(table) {
-            assert!(close(o.min_floor_mu_to_start(), expected, 0.005 + 1e-9), "{}", o.id);
+            assert!(
+                close(o.min_floor_mu_to_start(), expected, 0.005 + 1e-9),
+                "{}",
+                o.id
+            );
         }
     }
 
@@ -339,7 +362,13 @@ mod tests {
         assert_eq!(object("o3").unwrap().id, "O3");
         let err = tool("T9").unwrap_err();
         let text = err.to_string();
-        assert!(text.contains("T9") && text.contains("T1, T2, T3, T4"), "{text}");
-        assert!(matches!(err, ScenarioError::UnknownCatalogEntry { kind: "tool", .. }));
+        assert!(
+            text.contains("T9") && text.contains("T1, T2, T3, T4"),
+            "{text}"
+        );
+        assert!(matches!(
+            err,
+            ScenarioError::UnknownCatalogEntry { kind: "tool", .. }
+        ));
     }
 }

@@ -19,7 +19,7 @@ use super::{GoalOrigin, Scenario};
 
 /// A scenario as written: each section may be missing, partial, or (object, tool, floor) a
 /// catalogue id.
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct ScenarioInput {
     object: Option<Entry<ObjectPatch>>,

@@ -40,12 +40,16 @@ impl KeyDoc {
 
     /// The section part of the key.
     pub fn section(&self) -> &'static str {
-        self.key.split_once('.').map_or(self.key, |(section, _)| section)
+        self.key
+            .split_once('.')
+            .map_or(self.key, |(section, _)| section)
     }
 
     /// The field part of the key.
     pub fn field(&self) -> &'static str {
-        self.key.split_once('.').map_or(self.key, |(_, field)| field)
+        self.key
+            .split_once('.')
+            .map_or(self.key, |(_, field)| field)
     }
 }
 
@@ -80,9 +84,7 @@ const fn section_doc(
 impl SectionDoc {
     /// Every key an override may set in this section, `base` included where it exists.
     pub(crate) fn valid_keys(&self) -> Vec<String> {
-        let base = self
-            .has_catalogue
-            .then(|| format!("{}.base", self.name));
+        let base = self.has_catalogue.then(|| format!("{}.base", self.name));
         self.keys
             .iter()
             .map(|doc| doc.key.to_owned())
@@ -139,12 +141,12 @@ fn escape_cell(text: &str) -> String {
 
 fn push_catalogue(out: &mut String) {
     out.push_str("\n## Catalogue (MODEL.md §3.8)\n\n");
-    out.push_str("| id | object | w × h [m] | m_O [kg] | COM [m] | goal θ_O,g |\n");
-    out.push_str("|---|---|---|---|---|---|\n");
+    out.push_str("| id | object | w × h [m] | m_O [kg] | COM [m] | goal θ_O,g | note |\n");
+    out.push_str("|---|---|---|---|---|---|---|\n");
     for o in catalog::objects() {
         let _ = writeln!(
             out,
-            "| {} | {} | {} × {} | {} | ({}, {}) | {:.0}° |",
+            "| {} | {} | {} × {} | {} | ({}, {}) | {:.0}° | {} |",
             o.id,
             escape_cell(&o.name),
             o.width_m,
@@ -152,7 +154,8 @@ fn push_catalogue(out: &mut String) {
             o.mass_kg,
             o.com_m[0],
             o.com_m[1],
-            o.goal_theta_o_rad.to_degrees()
+            o.goal_theta_o_rad.to_degrees(),
+            escape_cell(&o.note)
         );
     }
     out.push_str("\n| id | tool | s [m] | t [m] | γ_T | m_T [kg] | μ_B | tip width [m] |\n");

@@ -2,7 +2,7 @@
 //! its P0 default), the partial "patch" read from TOML and overrides, and the key table all come
 //! from the same field list, so they cannot drift apart.
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, SQRT_2};
+use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
 
 use serde::{Deserialize, Serialize};
 
@@ -68,7 +68,7 @@ macro_rules! section {
 
         /// A partial section as written in TOML or an override: absent fields keep their value.
         #[derive(Clone, Debug, Default, Deserialize)]
-        #[serde(deny_unknown_fields)]
+        #[serde(deny_unknown_fields, expecting = "a table of keys")]
         pub(crate) struct $patch {
             $( pub(crate) $base: Option<String>, )?
             $( pub(crate) $field: Option<$ty>, )+
@@ -148,7 +148,8 @@ section! {
         /// N: number of knot intervals (knots k = 0..N; the plan lasts N·knot_period_s)
         knots: usize = 160, "1";
         /// θ_O,g: goal object angle in (0, π/2] (π/3 = 60°); defaults to the object's recommended goal when `object` names a catalogue entry
-        goal_theta_o_rad: f64 = FRAC_PI_3, "rad";
+        // PI/3 (as `math.pi/3` in Python), 1 ulp below FRAC_PI_3: equals 60f64.to_radians(), so O1 reproduces P0.
+        goal_theta_o_rad: f64 = PI / 3.0, "rad";
         /// θ_T,s: start tool angle (θ_O,0 = 0, so δ_0 = θ_T,s must lie in G1 [π/2+κ, π−κ]); π/2 + 10°
         start_theta_t_rad: f64 = FRAC_PI_2 + 10f64.to_radians(), "rad";
         /// Δ_O: rate bound |θ_O,k+1 − θ_O,k| ≤ Δ_O (R8)
