@@ -6,4 +6,5 @@
 
 pub mod mechanics;
 pub mod params;
+pub mod planner;
 pub mod scenario;

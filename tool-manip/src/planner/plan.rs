@@ -1,0 +1,251 @@
+//! Planning: screen the scenario, solve (5), check the result independently.
+
+use std::fmt;
+use std::time::Duration;
+
+use ipopt::{Nlp, SolveError, SolveStats, Solver, Status};
+use serde::Serialize;
+
+use crate::mechanics::{goal_screen, start_screen, KnotLimits, Violation, NV};
+use crate::scenario::{Scenario, ScenarioError};
+
+use super::solver_options::PlannerOptions;
+use super::trajectory_nlp::TrajectoryNlp;
+
+/// An open-loop plan: one state/force vector per knot.
+#[derive(Clone, Debug, Serialize)]
+pub struct Plan {
+    /// z_k = [θ_O, θ_T, θ_G, f_Ax, f_Ay, f_t, f_n, u_x, u_y], k = 0..N.
+    pub knots: Vec<[f64; NV]>,
+    pub knot_period_s: f64,
+    pub objective: f64,
+    pub tracking_cost: f64,
+    pub force_cost: f64,
+    pub status: String,
+    pub iterations: usize,
+    pub solve_time_s: f64,
+    /// Largest |g_i| over the equality rows, from our own evaluation.
+    pub max_equality_residual: f64,
+    /// Largest violation of any inequality row or variable bound (≥ 0).
+    pub max_inequality_violation: f64,
+    #[serde(skip)]
+    pub stats: SolveStats,
+}
+
+/// A row of the last iterate that violates its bounds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RowViolation {
+    pub row: String,
+    pub violation: f64,
+}
+
+#[derive(Debug)]
+pub enum PlanError {
+    Scenario(ScenarioError),
+    /// The fixed start knot admits no equilibrium within the limits.
+    StartInfeasible(Vec<Violation>),
+    /// No tool angle holds the object at the goal within the limits.
+    GoalInfeasible(Vec<Violation>),
+    /// Ipopt found the problem locally infeasible (or failed); the worst rows
+    /// of its last iterate are named.
+    Solve {
+        status: Status,
+        message: String,
+        worst_rows: Vec<RowViolation>,
+    },
+    Ipopt(String),
+}
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let list = |v: &[Violation]| {
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        match self {
+            PlanError::Scenario(e) => write!(f, "invalid scenario: {e}"),
+            PlanError::StartInfeasible(v) => write!(
+                f,
+                "infeasible start (θ_O = 0, θ_T = task.start_theta_t_rad): {}",
+                list(v)
+            ),
+            PlanError::GoalInfeasible(v) => {
+                write!(f, "infeasible goal (task.goal_theta_o_rad): {}", list(v))
+            }
+            PlanError::Solve {
+                status,
+                message,
+                worst_rows,
+            } => {
+                write!(f, "planning failed: {message} ({status})")?;
+                for r in worst_rows {
+                    write!(f, "; {} violated by {:.3e}", r.row, r.violation)?;
+                }
+                Ok(())
+            }
+            PlanError::Ipopt(e) => write!(f, "Ipopt: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for PlanError {}
+
+impl From<ScenarioError> for PlanError {
+    fn from(e: ScenarioError) -> Self {
+        PlanError::Scenario(e)
+    }
+}
+
+/// Limits of one knot as the mechanics checks need them.
+pub fn knot_limits(s: &Scenario) -> KnotLimits {
+    KnotLimits {
+        kappa_rad: s.bounds.kappa_rad,
+        f_max_n: s.bounds.f_max_n,
+        f_n_min_n: s.bounds.f_n_min_n,
+        u_max_n: s.grasp.u_max_n,
+    }
+}
+
+/// Physical screens that need no solver. Exact only for the zero-moment
+/// grasp: with a moment budget E6 is a range and these would be too strict.
+pub fn screen(s: &Scenario) -> Result<(), PlanError> {
+    s.validate()?;
+    if s.grasp.moment_max_nm > 0.0 {
+        return Ok(());
+    }
+    let (p, limits) = (s.model_params(), knot_limits(s));
+    start_screen(&p, s.task.start_theta_t_rad, &limits).map_err(PlanError::StartInfeasible)?;
+    goal_screen(&p, s.task.goal_theta_o_rad, &limits).map_err(PlanError::GoalInfeasible)?;
+    Ok(())
+}
+
+/// Screens, builds and solves the TO for `s` with a fresh solver.
+pub fn plan(s: &Scenario, options: &PlannerOptions) -> Result<Plan, PlanError> {
+    screen(s)?;
+    let mut solver = Solver::new().map_err(|e| PlanError::Ipopt(e.to_string()))?;
+    options
+        .apply(&mut solver)
+        .map_err(|e| PlanError::Ipopt(e.to_string()))?;
+    let mut nlp = TrajectoryNlp::new(s);
+    solve(&mut solver, &mut nlp, s.task.knot_period_s)
+}
+
+/// Solves an already-built TO with a configured solver.
+pub fn solve(
+    solver: &mut Solver,
+    nlp: &mut TrajectoryNlp,
+    knot_period_s: f64,
+) -> Result<Plan, PlanError> {
+    match solver.solve(nlp) {
+        Ok(sol) => Ok(build_plan(
+            nlp,
+            &sol.iterate.x,
+            sol.status,
+            sol.stats.clone(),
+            knot_period_s,
+        )),
+        Err(SolveError::Problem(e)) => Err(PlanError::Ipopt(e.to_string())),
+        Err(SolveError::Failed(f)) => {
+            let worst_rows = f
+                .last_iterate
+                .as_ref()
+                .map(|it| worst_rows(nlp, &it.x, 5))
+                .unwrap_or_default();
+            let message = match f.status {
+                Status::InfeasibleProblemDetected => {
+                    "Ipopt found the problem locally infeasible".to_owned()
+                }
+                other => format!("Ipopt stopped without a solution: {other}"),
+            };
+            Err(PlanError::Solve {
+                status: f.status,
+                message,
+                worst_rows,
+            })
+        }
+    }
+}
+
+fn build_plan(
+    nlp: &mut TrajectoryNlp,
+    x: &[f64],
+    status: Status,
+    stats: SolveStats,
+    knot_period_s: f64,
+) -> Plan {
+    let (eq, ineq) = residuals(nlp, x);
+    let cost = *nlp.cost();
+    let tracking = cost.tracking(x);
+    let force = cost.force(x);
+    Plan {
+        knots: x
+            .chunks_exact(NV)
+            .map(|z| z.try_into().expect("NV-sized chunk"))
+            .collect(),
+        knot_period_s,
+        objective: tracking + force,
+        tracking_cost: tracking,
+        force_cost: force,
+        status: status.to_string(),
+        iterations: stats.iterations,
+        solve_time_s: stats.wall_time.max(Duration::ZERO).as_secs_f64(),
+        max_equality_residual: eq,
+        max_inequality_violation: ineq,
+        stats,
+    }
+}
+
+/// Per-row violation max(g_l − g, g − g_u, 0) of `x`, evaluated here.
+fn row_violations(nlp: &mut TrajectoryNlp, x: &[f64]) -> Vec<f64> {
+    let mut g = vec![0.0; nlp.num_constraints()];
+    if nlp.constraints(x, true, &mut g).is_err() {
+        return vec![f64::INFINITY; g.len()];
+    }
+    let (lo, up) = nlp.row_bounds();
+    g.iter()
+        .zip(lo.iter().zip(up))
+        .map(|(&v, (&l, &u))| {
+            if v.is_nan() {
+                f64::INFINITY
+            } else {
+                (l - v).max(v - u).max(0.0)
+            }
+        })
+        .collect()
+}
+
+/// (max equality residual, max inequality or bound violation).
+fn residuals(nlp: &mut TrajectoryNlp, x: &[f64]) -> (f64, f64) {
+    let viol = row_violations(nlp, x);
+    let (lo, up) = nlp.row_bounds();
+    let (mut eq, mut ineq) = (0.0f64, 0.0f64);
+    for (i, v) in viol.iter().enumerate() {
+        if lo[i] == up[i] {
+            eq = eq.max(*v);
+        } else {
+            ineq = ineq.max(*v);
+        }
+    }
+    let (xl, xu) = nlp.variable_bounds_ref();
+    for (i, &v) in x.iter().enumerate() {
+        ineq = ineq.max((xl[i] - v).max(v - xu[i]).max(0.0));
+    }
+    (eq, ineq)
+}
+
+/// The `count` most violated rows of `x`, named.
+pub fn worst_rows(nlp: &mut TrajectoryNlp, x: &[f64], count: usize) -> Vec<RowViolation> {
+    let viol = row_violations(nlp, x);
+    let mut order: Vec<usize> = (0..viol.len()).filter(|&i| viol[i] > 1e-6).collect();
+    order.sort_by(|&a, &b| viol[b].total_cmp(&viol[a]));
+    order
+        .into_iter()
+        .take(count)
+        .map(|i| RowViolation {
+            row: nlp.row_name(i),
+            violation: viol[i],
+        })
+        .collect()
+}
