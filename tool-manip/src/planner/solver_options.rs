@@ -2,8 +2,11 @@
 
 use ipopt::{OptionError, OptionValue, Solver};
 
-/// The option set used for a cold TO solve. Explicit MUMPS ordering (auto
-/// switches orderings with N), no MUMPS scaling (10-15 % less KKT time here).
+/// The option set used for a cold TO solve, chosen from `cargo bench -p
+/// tool-manip --bench planner` on P0: adaptive μ (35 → 22 iterations) and
+/// SCOTCH ordering (its 15 ms analysis is repaid by 3× cheaper factorisations
+/// than AMD); explicit ordering because auto switches with N; no MUMPS
+/// scaling (it only added time here).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannerOptions {
     pub tol: f64,
@@ -22,8 +25,8 @@ impl Default for PlannerOptions {
         Self {
             tol: 1e-9,
             max_iter: 3000,
-            mu_strategy: "monotone",
-            mumps_pivot_order: 0,
+            mu_strategy: "adaptive",
+            mumps_pivot_order: 3,
             mumps_scaling: false,
             print_level: 0,
             extra: Vec::new(),
