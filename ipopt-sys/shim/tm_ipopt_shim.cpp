@@ -1,8 +1,14 @@
 // Persistent Ipopt 3.11 application behind a C interface (see tm_ipopt_shim.h).
 #include "tm_ipopt_shim.h"
 
+#include <dlfcn.h>
+#include <stdint.h>
+
 #include <cstring>
 #include <exception>
+#include <vector>
+
+#include "dmumps_c.h"
 
 #include "IpIpoptApplication.hpp"
 #include "IpIpoptCalculatedQuantities.hpp"
@@ -203,6 +209,115 @@ void read_statistics(IpoptApplication& app, TmSolveOutput* out) {
 
 }  // namespace
 
+
+// ---------------------------------------------------------------------------
+// MUMPS analysis reuse.
+//
+// Ipopt 3.11.9's MumpsSolverInterface::InitializeImpl forgets its symbolic
+// factorisation on every Optimize/ReOptimize, so even ReOptimizeTNLP with
+// warm_start_same_structure repeats MUMPS's analysis (15 ms with SCOTCH at
+// N = 160). This definition of dmumps_c interposes Ipopt's calls (the
+// executable's symbol wins over libdmumps's) and skips an analysis (job 1)
+// when the same MUMPS instance already analysed an identical structure with
+// identical controls. It only does so with ICNTL(6) = 0 (no MC64 permutation,
+// i.e. mumps_permuting_scaling 0): otherwise the analysis depends on values.
+namespace {
+
+typedef void (*DmumpsFn)(DMUMPS_STRUC_C*);
+
+struct AnalysisRecord {
+  DMUMPS_STRUC_C* id;
+  uint64_t key;
+};
+
+std::vector<AnalysisRecord> g_analysed;
+bool g_reuse_enabled = true;
+long g_analyses = 0;
+long g_reused = 0;
+
+DmumpsFn real_dmumps() {
+  static DmumpsFn fn = reinterpret_cast<DmumpsFn>(dlsym(RTLD_NEXT, "dmumps_c"));
+  return fn;
+}
+
+uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+uint64_t analysis_key(const DMUMPS_STRUC_C* id) {
+  uint64_t h = 1469598103934665603ULL;
+  h = fnv1a(h, &id->sym, sizeof id->sym);
+  h = fnv1a(h, &id->n, sizeof id->n);
+  h = fnv1a(h, &id->nz, sizeof id->nz);
+  h = fnv1a(h, &id->nnz, sizeof id->nnz);
+  h = fnv1a(h, id->icntl, sizeof id->icntl);
+  size_t count = id->nnz > 0 ? static_cast<size_t>(id->nnz) : static_cast<size_t>(id->nz);
+  h = fnv1a(h, id->irn, count * sizeof(MUMPS_INT));
+  h = fnv1a(h, id->jcn, count * sizeof(MUMPS_INT));
+  return h;
+}
+
+AnalysisRecord* find_record(DMUMPS_STRUC_C* id) {
+  for (size_t i = 0; i < g_analysed.size(); ++i)
+    if (g_analysed[i].id == id) return &g_analysed[i];
+  return NULL;
+}
+
+void forget(DMUMPS_STRUC_C* id) {
+  for (size_t i = 0; i < g_analysed.size(); ++i) {
+    if (g_analysed[i].id == id) {
+      g_analysed[i] = g_analysed.back();
+      g_analysed.pop_back();
+      return;
+    }
+  }
+}
+
+bool reusable(const DMUMPS_STRUC_C* id) {
+  return g_reuse_enabled && id->job == 1 && id->icntl[5] == 0 && id->irn != NULL &&
+         id->jcn != NULL && (id->nz > 0 || id->nnz > 0);
+}
+
+}  // namespace
+
+extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
+  DmumpsFn real = real_dmumps();
+  if (real == NULL) return;  // cannot happen: libipopt links libdmumps
+  uint64_t key = 0;
+  if (reusable(id)) {
+    key = analysis_key(id);
+    AnalysisRecord* rec = find_record(id);
+    if (rec != NULL && rec->key == key) {
+      id->info[0] = 0;
+      id->infog[0] = 0;
+      ++g_reused;
+      return;
+    }
+  }
+  const MUMPS_INT job = id->job;
+  if (job != 2 && job != 3) forget(id);  // init, end, or an analysis about to run
+  real(id);
+  if (job == 1) {
+    ++g_analyses;
+    if (key != 0 && id->info[0] >= 0) {
+      AnalysisRecord rec = {id, key};
+      g_analysed.push_back(rec);
+    }
+  }
+}
+
+extern "C" void tm_mumps_analysis_reuse(Bool enable) { g_reuse_enabled = enable != 0; }
+
+extern "C" void tm_mumps_analysis_counts(long* performed, long* reused) {
+  *performed = g_analyses;
+  *reused = g_reused;
+}
+
 struct TmIpoptApp {
   SmartPtr<IpoptApplication> app;
   SmartPtr<ShimTnlp> tnlp;
@@ -271,6 +386,7 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
       app->initialized = true;
     }
     Ipopt::ApplicationReturnStatus status;
+    long analyses_before = g_analyses, reused_before = g_reused;
     SmartPtr<TNLP> tnlp = GetRawPtr(app->tnlp);
     if (reoptimize) {
       app->app->Options()->SetStringValue("warm_start_same_structure", "yes");
@@ -281,6 +397,8 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
       status = app->app->OptimizeTNLP(tnlp);
     }
     read_statistics(*app->app, out);
+    out->mumps_analyses = static_cast<Int>(g_analyses - analyses_before);
+    out->mumps_analyses_reused = static_cast<Int>(g_reused - reused_before);
     out->status = static_cast<Int>(status);
     app->tnlp->problem = NULL;
     app->tnlp->out = NULL;

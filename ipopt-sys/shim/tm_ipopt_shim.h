@@ -76,6 +76,8 @@ typedef struct TmSolveOutput {
   Number t_pd_system_s;
   Number t_func_evals_s;
   Int reoptimized;     /* 1 if ReOptimizeTNLP was used */
+  Int mumps_analyses;        /* MUMPS analyses (job 1) run in this solve */
+  Int mumps_analyses_reused; /* ... and skipped because unchanged */
 } TmSolveOutput;
 
 TmIpoptApp* tm_app_create(void);
@@ -96,6 +98,11 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
  * (length n, user ordering, fixed variables included) into x. Returns 0 when
  * it is unavailable (restoration phase, or outside a callback). */
 Bool tm_app_current_x(TmIpoptApp* app, Number* x);
+
+/* MUMPS analysis reuse (see the shim): on by default; counts are totals
+ * since the process started. Call under the Ipopt lock. */
+void tm_mumps_analysis_reuse(Bool enable);
+void tm_mumps_analysis_counts(long* performed, long* reused);
 
 #ifdef __cplusplus
 }

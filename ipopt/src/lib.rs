@@ -33,6 +33,6 @@ pub use nlp::{Nlp, Scaling};
 pub use observer::{Control, Iteration, StopToken};
 pub use options::{OptionError, OptionValue};
 pub use solution::{EvalCounts, Iterate, Solution, SolveStats, Timings, WarmStart};
-pub use solver::{SolveControl, Solver};
+pub use solver::{set_mumps_analysis_reuse, SolveControl, Solver};
 pub use sparsity::Sparsity;
 pub use status::Status;

@@ -65,6 +65,10 @@ pub struct SolveStats {
     pub timings: Timings,
     /// True if the solve reused the previous structure (`ReOptimizeTNLP`).
     pub reoptimized: bool,
+    /// MUMPS analyses (ordering + symbolic factorisation) run in this solve,
+    /// and analyses skipped because the structure was unchanged.
+    pub mumps_analyses: usize,
+    pub mumps_analyses_reused: usize,
 }
 
 /// A solve that ended at a solution (see [`Status::is_success`]).

@@ -245,6 +245,17 @@ impl Solver {
     }
 }
 
+/// Turns the shim's MUMPS analysis reuse on or off for the whole process (on
+/// by default). Ipopt 3.11.9 repeats MUMPS's analysis on every
+/// (re-)optimisation; with reuse on, an analysis of a structure that the same
+/// MUMPS instance already analysed is skipped. Applies only with
+/// `mumps_permuting_scaling 0`, where the analysis does not read values.
+pub fn set_mumps_analysis_reuse(enable: bool) {
+    let _lock = lock_ipopt();
+    // SAFETY: sets a flag in the shim, under the Ipopt lock.
+    unsafe { sys::tm_mumps_analysis_reuse(enable as i32) };
+}
+
 impl Drop for Solver {
     fn drop(&mut self) {
         let _lock = lock_ipopt();
@@ -369,6 +380,8 @@ fn stats(out: &sys::TmSolveOutput, callback_time: Duration) -> SolveStats {
             callbacks: callback_time,
         },
         reoptimized: out.reoptimized != 0,
+        mumps_analyses: count(out.mumps_analyses),
+        mumps_analyses_reused: count(out.mumps_analyses_reused),
     }
 }
 

@@ -142,6 +142,7 @@ fn resolve_savings(s: &Scenario, opts: &PlannerOptions, repeats: usize) {
                 ms(t0.elapsed()),
                 ms(plan.stats.timings.symbolic_factorization),
                 plan.stats.reoptimized,
+                plan.stats.mumps_analyses_reused,
             ));
         }
     }
@@ -150,10 +151,11 @@ fn resolve_savings(s: &Scenario, opts: &PlannerOptions, repeats: usize) {
         ("ReOptimizeTNLP (same structure)", &again),
     ] {
         println!(
-            "{label:<34} wall {:7.1} ms  symbolic factorisation {:6.2} ms  re-optimised {}",
+            "{label:<34} wall {:7.1} ms  symbolic factorisation {:6.2} ms  re-optimised {}  MUMPS analyses skipped {}",
             median(v.iter().map(|s| s.0).collect()),
             median(v.iter().map(|s| s.1).collect()),
-            v[0].2
+            v[0].2,
+            v[0].3
         );
     }
 }

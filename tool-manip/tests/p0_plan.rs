@@ -122,3 +122,19 @@ fn in_grasp_rotation_only_shifts_the_gripper() {
     let shifted = plan(&s, &PlannerOptions::default()).unwrap();
     assert!((shifted.objective - J_STAR).abs() / J_STAR < 1e-6);
 }
+
+#[test]
+fn resolve_of_same_structure_reuses_mumps_analysis_and_matches() {
+    use tool_manip::planner::{solve, TrajectoryNlp};
+    let s = Scenario::p0();
+    let mut solver = ipopt::Solver::new().unwrap();
+    PlannerOptions::default().apply(&mut solver).unwrap();
+    let mut nlp = TrajectoryNlp::new(&s);
+    let cold = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();
+    let again = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();
+    assert!(again.stats.reoptimized);
+    assert_eq!(again.stats.mumps_analyses, 0);
+    assert!(again.stats.mumps_analyses_reused >= 1);
+    assert_eq!(again.objective, cold.objective);
+    assert_eq!(again.knots, cold.knots);
+}
