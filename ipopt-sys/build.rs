@@ -69,9 +69,13 @@ fn generate_bindings(include_dirs: &[PathBuf]) {
     for dir in include_dirs {
         builder = builder.clang_arg(format!("-I{}", dir.display()));
     }
-    let bindings = builder
-        .generate()
-        .unwrap_or_else(|e| fail(&format!("bindgen failed ({e}); is libclang installed?")));
+    // bindgen panics (rather than erring) when libclang cannot be loaded.
+    let generated = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| builder.generate()));
+    let bindings = match generated {
+        Ok(Ok(b)) => b,
+        Ok(Err(e)) => fail(&format!("bindgen failed ({e})")),
+        Err(_) => fail("bindgen could not load libclang"),
+    };
     let out = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     bindings
         .write_to_file(out.join("bindings.rs"))

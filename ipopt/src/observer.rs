@@ -58,6 +58,29 @@ impl StopToken {
     pub fn new() -> Self {
         Self::default()
     }
+
+    /// A process-wide token that Ctrl-C (SIGINT) stops. The first call
+    /// installs the handler; the handler only stores into an atomic.
+    #[cfg(unix)]
+    pub fn ctrl_c() -> Self {
+        static TOKEN: std::sync::OnceLock<StopToken> = std::sync::OnceLock::new();
+        extern "C" fn on_sigint(_: i32) {
+            if let Some(token) = TOKEN.get() {
+                token.stop();
+            }
+        }
+        extern "C" {
+            fn signal(signum: i32, handler: extern "C" fn(i32)) -> usize;
+        }
+        const SIGINT: i32 = 2;
+        TOKEN
+            .get_or_init(|| {
+                // SAFETY: installs an async-signal-safe handler (one atomic store).
+                unsafe { signal(SIGINT, on_sigint) };
+                StopToken::new()
+            })
+            .clone()
+    }
     pub fn stop(&self) {
         self.0.store(true, Ordering::SeqCst);
     }

@@ -8,7 +8,7 @@ use ipopt::{EvalError, Nlp, Solver, Sparsity};
 
 #[test]
 fn eight_threads_times_many_solves_all_correct() {
-    let solves_per_thread = 150;
+    let solves_per_thread = 200;
     let handles: Vec<_> = (0..8)
         .map(|t| {
             thread::spawn(move || {
