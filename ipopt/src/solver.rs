@@ -73,6 +73,9 @@ struct Structure {
 pub struct Solver {
     app: *mut sys::TmIpoptApp,
     options: Vec<(String, OptionValue)>,
+    /// Values of the options the solver sets per solve, to skip no-op sets
+    /// (each set makes the next solve re-run Ipopt's Initialize).
+    internal: Vec<(&'static str, &'static str)>,
     previous: Option<Structure>,
 }
 
@@ -94,6 +97,7 @@ impl Solver {
         let mut solver = Self {
             app,
             options: Vec::new(),
+            internal: Vec::new(),
             previous: None,
         };
         for (name, value) in [("sb", "yes"), ("option_file_name", "")] {
@@ -115,6 +119,7 @@ impl Solver {
     ) -> Result<(), OptionError> {
         let value = value.into();
         self.apply_option(name, &value)?;
+        self.internal.retain(|&(n, _)| n != name);
         self.options.retain(|(n, _)| n != name);
         self.options.push((name.to_owned(), value));
         Ok(())
