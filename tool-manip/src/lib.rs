@@ -2,9 +2,12 @@
 //!
 //! Layers: [`params`] (physical constants) → [`mechanics`] (per-knot rows of
 //! (1)-(4) with hand-coded derivatives) → [`scenario`] (TOML scenarios and the
-//! catalogue) → problems (trajectory optimisation, later MPC and estimator).
+//! catalogue) → problems (trajectory optimisation, later MPC and estimator);
+//! [`sensors`] (encoders, GelSlim) and [`rng`] for the simulator.
 
 pub mod mechanics;
 pub mod params;
 pub mod planner;
+pub mod rng;
 pub mod scenario;
+pub mod sensors;
