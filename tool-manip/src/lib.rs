@@ -5,6 +5,7 @@
 //! catalogue) → problems (trajectory optimisation, later MPC and estimator);
 //! [`sensors`] (encoders, GelSlim) and [`rng`] for the simulator.
 
+pub mod estimator;
 pub mod mechanics;
 pub mod params;
 pub mod planner;

@@ -1,0 +1,125 @@
+//! Settings of the tactile estimator and their range checks.
+
+use super::error::EstimatorError;
+
+/// Settings of [`super::TactileEstimator`]. SI units; every standard deviation is one σ.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EstimatorConfig {
+    /// p_A,y: the floor height, known, which fixes p_A,y (MODEL.md §2.11 conditioning).
+    pub floor_height_m: f64,
+    /// r_O^nom = (w, h): the prior mean of the object size.
+    pub prior_size_m: [f64; 2],
+    /// σ_r of the size prior, per component. Weak by design: it only matters while the arc
+    /// is too short to fit a circle (the first few samples).
+    pub prior_size_std_m: f64,
+    /// p_A,x^nom: the prior mean of the pivot position.
+    pub prior_pivot_x_m: f64,
+    /// σ_A of the pivot prior.
+    pub prior_pivot_std_m: f64,
+    /// σ per axis of the part of the p̄_B error that does not come from the tool angle: the
+    /// encoder TCP noise σ_p. For the isotropic model of MODEL.md §2.11 set this to the
+    /// lumped 0.7 mm and `tool_angle_std_rad` to 0.
+    pub measurement_std_m: f64,
+    /// σ of the measured tool angle θ_T = θ_G + θ_S + γ_T. Each sample's covariance gets the
+    /// lever-arm term σ² v vᵀ, v = ∂p̄_B/∂θ_T (|v| = |s|, along x_T), on top of
+    /// `measurement_std_m`² I, so the fit trusts p̄_B along the tool (0.1 mm) more than across
+    /// it (0.7 mm).
+    pub tool_angle_std_rad: f64,
+    /// `None`: fit the full history (the paper). `Some(n)`: fit sample 0 (the gauge anchor)
+    /// plus the latest n − 1 samples, so an update costs O(n) instead of O(m); n ≥ 2.
+    pub window: Option<usize>,
+    /// Cap on accepted Levenberg-Marquardt steps per update.
+    pub max_iterations: usize,
+    /// Stop once no angle moves by more than this (rad) and no length by more than this
+    /// times the object diagonal |r_O|.
+    pub tolerance: f64,
+    /// Slip is flagged when the recent whitened residual exceeds this many σ (MODEL.md \[R13\];
+    /// for the isotropic model: RMS residual > this × `measurement_std_m`).
+    pub slip_threshold_sigma: f64,
+}
+
+impl Default for EstimatorConfig {
+    /// P0 (MODEL.md §2.8): box 0.10 × 0.15 m, pivot at x = 0 on a floor at y = 0; the sensor
+    /// noise of §3.5: σ_p = 0.1 mm, and σ_θ = 0.05° (encoders) with σ_S = 0.2° (GelSlim) for
+    /// the tool angle, which |s| = 0.2 m turns into 0.72 mm across the tool.
+    fn default() -> Self {
+        Self {
+            floor_height_m: 0.0,
+            prior_size_m: [0.10, 0.15],
+            prior_size_std_m: 0.05,
+            prior_pivot_x_m: 0.0,
+            prior_pivot_std_m: 0.02,
+            measurement_std_m: 0.1e-3,
+            tool_angle_std_rad: 0.05_f64.hypot(0.2).to_radians(),
+            window: None,
+            max_iterations: 20,
+            tolerance: 1e-8,
+            slip_threshold_sigma: 3.0,
+        }
+    }
+}
+
+impl EstimatorConfig {
+    /// Checks every field; the error names the first bad one. Comparisons are written so
+    /// that NaN fails them.
+    pub fn validate(&self) -> Result<(), EstimatorError> {
+        finite("floor_height_m", self.floor_height_m)?;
+        positive("prior_size_m", self.prior_size_m[0])?;
+        positive("prior_size_m", self.prior_size_m[1])?;
+        positive("prior_size_std_m", self.prior_size_std_m)?;
+        finite("prior_pivot_x_m", self.prior_pivot_x_m)?;
+        positive("prior_pivot_std_m", self.prior_pivot_std_m)?;
+        positive("measurement_std_m", self.measurement_std_m)?;
+        non_negative("tool_angle_std_rad", self.tool_angle_std_rad)?;
+        positive("tolerance", self.tolerance)?;
+        positive("slip_threshold_sigma", self.slip_threshold_sigma)?;
+        if self.max_iterations == 0 {
+            return Err(EstimatorError::invalid(
+                "max_iterations",
+                "must be ≥ 1, got 0",
+            ));
+        }
+        match self.window {
+            Some(n) if n < 2 => Err(EstimatorError::invalid(
+                "window",
+                format!("must be ≥ 2 (sample 0 plus the latest), got {n}"),
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+fn finite(field: &'static str, value: f64) -> Result<(), EstimatorError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(EstimatorError::invalid(
+            field,
+            format!("must be finite, got {value}"),
+        ))
+    }
+}
+
+fn positive(field: &'static str, value: f64) -> Result<(), EstimatorError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(EstimatorError::invalid(
+            field,
+            format!("must be > 0, got {value}"),
+        ))
+    }
+}
+
+fn non_negative(field: &'static str, value: f64) -> Result<(), EstimatorError> {
+    finite(field, value)?;
+    if value >= 0.0 {
+        Ok(())
+    } else {
+        Err(EstimatorError::invalid(
+            field,
+            format!("must be ≥ 0, got {value}"),
+        ))
+    }
+}

@@ -1,0 +1,106 @@
+//! The estimator's output: the latest state with its standard deviations and the
+//! contact-slip monitor \[R13\].
+
+use super::solver::{residual, Linearization, Problem, Shared};
+
+/// The slip monitor looks at the residuals of this many latest samples, and flags nothing
+/// before this many samples have been accepted: one sample's residual is too noisy, and a
+/// short window reacts within 2.5 s at 2 Hz.
+pub const SLIP_RECENT_SAMPLES: usize = 5;
+
+/// The estimate after the latest accepted sample. Standard deviations are from the
+/// Gauss-Newton covariance (JᵀΣ⁻¹J)⁻¹ with the configured noise, conditional on the gauge
+/// θ_O,0 = 0 and the known floor height; `f64::INFINITY` if that matrix is singular.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    /// Time of the latest accepted sample.
+    pub time_s: f64,
+    /// θ̂_O at the latest sample (the MPC's initial state).
+    pub theta_o_rad: f64,
+    pub theta_o_std_rad: f64,
+    /// r̂_O = (ŵ, ĥ).
+    pub size_m: [f64; 2],
+    pub size_std_m: [f64; 2],
+    /// p̂_A; its y is the configured floor height, not estimated.
+    pub pivot_m: [f64; 2],
+    pub pivot_x_std_m: f64,
+    /// RMS over the latest [`SLIP_RECENT_SAMPLES`] samples of |p_B,k − p̄_B,k|. Each
+    /// sample's own angle absorbs the part of its residual along the arc, so without slip
+    /// this stays below the raw noise of p̄_B.
+    pub rms_residual_m: f64,
+    /// The same residuals whitened by each sample's covariance (σ units): √(mean eᵀΣ⁻¹e).
+    /// About 1 when the configured noise is right; equals `rms_residual_m / σ` for the
+    /// isotropic model.
+    pub residual_sigma: f64,
+    /// Samples accepted since construction or reset.
+    pub samples: usize,
+    /// Samples in the current fit (≤ the window).
+    pub fit_samples: usize,
+    /// Missing or non-finite samples since construction or reset.
+    pub skipped: usize,
+    /// Accepted Levenberg-Marquardt steps in the latest update.
+    pub iterations: usize,
+    /// `residual_sigma > slip_threshold_sigma` once [`SLIP_RECENT_SAMPLES`] samples are in:
+    /// A or B has slipped and the estimate is no longer valid (MODEL.md \[R13\]). Not latched.
+    pub slip_detected: bool,
+}
+
+/// Everything [`Estimate::from_fit`] needs besides the fit itself.
+pub(crate) struct Bookkeeping {
+    pub samples: usize,
+    pub skipped: usize,
+    pub iterations: usize,
+    pub slip_threshold_sigma: f64,
+}
+
+impl Estimate {
+    /// `lin` must be the linearization at (`angles_rad`, `shared`); `problem` is non-empty.
+    pub(crate) fn from_fit(
+        problem: &Problem,
+        angles_rad: &[f64],
+        shared: &Shared,
+        lin: &Linearization,
+        book: Bookkeeping,
+    ) -> Self {
+        let last = angles_rad.len() - 1;
+        let (shared_std, theta_std) = match lin.shared_covariance() {
+            Some(cov) => (
+                cov.diagonal().map(f64::sqrt),
+                lin.angle_variance(last, &cov).sqrt(),
+            ),
+            None => (Shared::repeat(f64::INFINITY), f64::INFINITY),
+        };
+        let (rms_residual_m, residual_sigma) = recent_residuals(problem, angles_rad, shared);
+        Self {
+            time_s: problem.samples[last].time_s,
+            theta_o_rad: angles_rad[last],
+            theta_o_std_rad: theta_std,
+            size_m: [shared[0], shared[1]],
+            size_std_m: [shared_std[0], shared_std[1]],
+            pivot_m: [shared[2], problem.floor_height_m],
+            pivot_x_std_m: shared_std[2],
+            rms_residual_m,
+            residual_sigma,
+            samples: book.samples,
+            fit_samples: problem.samples.len(),
+            skipped: book.skipped,
+            iterations: book.iterations,
+            slip_detected: book.samples >= SLIP_RECENT_SAMPLES
+                && residual_sigma > book.slip_threshold_sigma,
+        }
+    }
+}
+
+/// (RMS of |e_k|, √(mean e_kᵀ W_k e_k)) over the latest samples of the fit.
+fn recent_residuals(problem: &Problem, angles_rad: &[f64], shared: &Shared) -> (f64, f64) {
+    let n = problem.samples.len().min(SLIP_RECENT_SAMPLES);
+    let start = problem.samples.len() - n;
+    let (mut sum_sq_m2, mut sum_whitened) = (0.0, 0.0);
+    for (s, &theta) in problem.samples[start..].iter().zip(&angles_rad[start..]) {
+        let e = residual(s, theta, shared, problem.floor_height_m);
+        sum_sq_m2 += e.norm_squared();
+        sum_whitened += e.dot(&(s.information * e));
+    }
+    let n = n.max(1) as f64;
+    ((sum_sq_m2 / n).sqrt(), (sum_whitened / n).sqrt())
+}

@@ -1,0 +1,187 @@
+//! The online estimator: keeps the sample history (or window), warm-starts each fit from
+//! the previous one and packages the result.
+
+use std::f64::consts::{PI, TAU};
+
+use nalgebra::Vector2;
+
+use super::config::EstimatorConfig;
+use super::error::EstimatorError;
+use super::estimate::{Bookkeeping, Estimate};
+use super::measurement::{Measurement, Sample, ToolKinematics};
+use super::solver::{solve, Prior, Problem, Shared, Stopping, Workspace};
+
+/// The tactile estimator (6)-(8) of MODEL.md §2.11, updated once per sample.
+///
+/// Sliding window and gauge: `samples[0]` is always the first accepted sample, whose angle
+/// is the gauge θ_O,0 = 0; the window drops the oldest of the *other* samples. Keeping the
+/// true sample 0 keeps the gauge exact and the long arc from it that pins the orientation
+/// of r_O. The alternative, fixing the oldest window sample at its previous estimate, would
+/// hand that sample's own noise (σ/|r_O|, up to 0.2° with the noise of MODEL.md §3.5) on
+/// to every later angle: a random walk of the gauge with one step per sample.
+#[derive(Clone, Debug)]
+pub struct TactileEstimator {
+    config: EstimatorConfig,
+    prior: Prior,
+    samples: Vec<Sample>,
+    /// θ̂_O,k of `samples`; `angles_rad[0] == 0`.
+    angles_rad: Vec<f64>,
+    shared: Shared,
+    workspace: Workspace,
+    estimate: Option<Estimate>,
+    accepted: usize,
+    skipped: usize,
+}
+
+impl TactileEstimator {
+    pub fn new(config: EstimatorConfig) -> Result<Self, EstimatorError> {
+        config.validate()?;
+        let prior = Prior {
+            mean: Shared::new(
+                config.prior_size_m[0],
+                config.prior_size_m[1],
+                config.prior_pivot_x_m,
+            ),
+            information: Shared::new(
+                config.prior_size_std_m.powi(-2),
+                config.prior_size_std_m.powi(-2),
+                config.prior_pivot_std_m.powi(-2),
+            ),
+        };
+        Ok(Self {
+            shared: prior.mean,
+            prior,
+            config,
+            samples: Vec::new(),
+            angles_rad: Vec::new(),
+            workspace: Workspace::default(),
+            estimate: None,
+            accepted: 0,
+            skipped: 0,
+        })
+    }
+
+    pub fn config(&self) -> &EstimatorConfig {
+        &self.config
+    }
+
+    /// Adds one sample and refits. A missing or non-finite sample (NaN θ_S, NaN p_S, …) is
+    /// counted in `skipped` and the previous estimate is returned with only that count
+    /// changed; before the first usable sample that is [`EstimatorError::NoEstimate`].
+    pub fn push(
+        &mut self,
+        m: &Measurement,
+        tool: &ToolKinematics,
+    ) -> Result<&Estimate, EstimatorError> {
+        tool.validate()?;
+        let (std_m, angle_std_rad) = (
+            self.config.measurement_std_m,
+            self.config.tool_angle_std_rad,
+        );
+        let Some(sample) = Sample::new(m, tool, std_m, angle_std_rad) else {
+            return self.skip();
+        };
+        self.make_room();
+        let theta_rad = self.initial_angle(&sample.contact_m);
+        self.samples.push(sample);
+        self.angles_rad.push(theta_rad);
+        self.accepted += 1;
+        Ok(self.refit())
+    }
+
+    /// The latest estimate, `None` before the first usable sample.
+    pub fn estimate(&self) -> Option<&Estimate> {
+        self.estimate.as_ref()
+    }
+
+    /// (time, θ̂_O,k) of every sample in the current fit, oldest first; the smoothed
+    /// history, which later samples keep refining.
+    pub fn angle_history(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.samples
+            .iter()
+            .zip(&self.angles_rad)
+            .map(|(s, &theta)| (s.time_s, theta))
+    }
+
+    /// Forgets every sample and counter; the next sample becomes the new gauge sample 0.
+    pub fn reset(&mut self) {
+        self.samples.clear();
+        self.angles_rad.clear();
+        self.shared = self.prior.mean;
+        self.estimate = None;
+        self.accepted = 0;
+        self.skipped = 0;
+    }
+
+    fn skip(&mut self) -> Result<&Estimate, EstimatorError> {
+        self.skipped += 1;
+        let skipped = self.skipped;
+        match self.estimate.as_mut() {
+            Some(e) => {
+                e.skipped = skipped;
+                Ok(e)
+            }
+            None => Err(EstimatorError::NoEstimate),
+        }
+    }
+
+    /// With a window, drops the oldest sample after the gauge sample 0.
+    fn make_room(&mut self) {
+        if let Some(window) = self.config.window {
+            while self.samples.len() >= window {
+                self.samples.remove(1);
+                self.angles_rad.remove(1);
+            }
+        }
+    }
+
+    /// The angle of p̄_B − p_A relative to r_O, unwrapped next to the previous angle (0 for
+    /// the gauge sample). Exact for noise-free data, so GN starts in its quadratic region.
+    fn initial_angle(&self, contact_m: &Vector2<f64>) -> f64 {
+        let Some(&previous) = self.angles_rad.last() else {
+            return 0.0;
+        };
+        let size = self.shared.fixed_rows::<2>(0).into_owned();
+        let arm = contact_m - Vector2::new(self.shared[2], self.config.floor_height_m);
+        let closed_form = (size.x * arm.y - size.y * arm.x).atan2(size.dot(&arm));
+        previous + wrap_to_pi(closed_form - previous)
+    }
+
+    fn refit(&mut self) -> &Estimate {
+        let problem = Problem {
+            samples: &self.samples,
+            floor_height_m: self.config.floor_height_m,
+            prior: &self.prior,
+        };
+        let stopping = Stopping {
+            max_iterations: self.config.max_iterations,
+            tolerance: self.config.tolerance,
+        };
+        let iterations = solve(
+            &problem,
+            &mut self.angles_rad,
+            &mut self.shared,
+            stopping,
+            &mut self.workspace,
+        );
+        let book = Bookkeeping {
+            samples: self.accepted,
+            skipped: self.skipped,
+            iterations,
+            slip_threshold_sigma: self.config.slip_threshold_sigma,
+        };
+        let estimate = Estimate::from_fit(
+            &problem,
+            &self.angles_rad,
+            &self.shared,
+            &self.workspace.linearization,
+            book,
+        );
+        self.estimate.insert(estimate)
+    }
+}
+
+/// Into [−π, π).
+fn wrap_to_pi(angle_rad: f64) -> f64 {
+    (angle_rad + PI).rem_euclid(TAU) - PI
+}
