@@ -9,6 +9,7 @@ pub mod estimator;
 pub mod mechanics;
 pub mod params;
 pub mod planner;
+pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod sensors;

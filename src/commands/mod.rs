@@ -1,0 +1,21 @@
+//! One module per subcommand; each `run` returns the exit status or a [`CliError`].
+
+mod catalog;
+mod check_derivatives;
+mod docs;
+mod plan;
+
+use std::process::ExitCode;
+
+use crate::cli::Command;
+use crate::error::CliError;
+
+pub fn run(command: &Command) -> Result<ExitCode, CliError> {
+    match command {
+        Command::Plan(args) => plan::run(args),
+        Command::Catalog(args) => catalog::run(args),
+        Command::CheckDerivatives(args) => check_derivatives::run(args),
+        Command::Man(args) => docs::man(args),
+        Command::Completions(args) => docs::completions(args),
+    }
+}

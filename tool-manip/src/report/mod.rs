@@ -1,0 +1,25 @@
+//! Output files of the command-line tool, kept in the library so that later commands (MPC and
+//! simulation runs, the Fig. 4/5 plots) write the same formats.
+//!
+//! * [`svg`] with [`ticks`]: a small hand-written line-plot builder (stacked panels, nice axes);
+//! * [`plan_files`] and [`plan_plot`]: `plan.csv`, `plan.json` and `plan.svg` of one [`Plan`];
+//! * [`catalog_outcome`] and [`catalog_files`]: the classified catalogue sweep and its
+//!   `catalog.csv` / `catalog.md`.
+//!
+//! [`Plan`]: crate::planner::Plan
+
+pub mod catalog_files;
+pub mod catalog_outcome;
+pub mod plan_files;
+pub mod plan_plot;
+pub mod svg;
+pub mod ticks;
+
+pub use catalog_files::{
+    catalog_csv, catalog_markdown, write_catalog_files, CatalogFiles, CATALOG_CSV_HEADER,
+};
+pub use catalog_outcome::{count_by, CatalogRow, Outcome, OutcomeCounts};
+pub use plan_files::{plan_csv, plan_json, write_plan_files, PlanFiles, PLAN_CSV_HEADER};
+pub use plan_plot::plan_figure;
+pub use svg::{Figure, Panel, Series};
+pub use ticks::Axis;
