@@ -15,7 +15,6 @@ mod error;
 mod output;
 mod progress;
 mod scenario_input;
-mod xorshift;
 
 fn main() -> ExitCode {
     // clap prints usage errors itself and exits 2, the status of every other invalid input.

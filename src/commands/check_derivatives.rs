@@ -16,7 +16,7 @@ use crate::cli::CheckDerivativesArgs;
 use crate::error::CliError;
 use crate::output::print_text;
 use crate::scenario_input::load_scenario;
-use crate::xorshift::XorShift64;
+use tool_manip::rng::Rng;
 
 /// Fixed so that a failure is reproducible run to run.
 const SEED: u64 = 2023;
@@ -48,7 +48,7 @@ pub fn run(args: &CheckDerivativesArgs) -> Result<ExitCode, CliError> {
 fn finite_difference_checks(scenario: &Scenario, points: usize) -> Result<bool, CliError> {
     let mut nlp = TrajectoryNlp::new(scenario);
     let guess = nlp.initial_point_ref().to_vec();
-    let mut rng = XorShift64::new(SEED);
+    let mut rng = Rng::new(SEED);
     let mut all_passed = true;
     for point in 0..=points {
         let x = if point == 0 {
@@ -57,7 +57,7 @@ fn finite_difference_checks(scenario: &Scenario, points: usize) -> Result<bool, 
             perturbed(&guess, &mut rng)
         };
         let lambda: Vec<f64> = (0..nlp.num_constraints())
-            .map(|_| rng.symmetric_unit())
+            .map(|_| rng.uniform(-1.0, 1.0))
             .collect();
         let reports = fd_checks(&mut nlp, &x, &lambda)
             .map_err(|e| CliError::Other(format!("point {point}: {e}")))?;
@@ -112,7 +112,7 @@ fn shortened(scenario: &Scenario, knots: usize) -> Result<Scenario, CliError> {
 }
 
 /// The guess with angles moved by up to ±0.05 rad and forces by up to ±0.5 N.
-fn perturbed(guess: &[f64], rng: &mut XorShift64) -> Vec<f64> {
+fn perturbed(guess: &[f64], rng: &mut Rng) -> Vec<f64> {
     guess
         .iter()
         .enumerate()
@@ -123,7 +123,7 @@ fn perturbed(guess: &[f64], rng: &mut XorShift64) -> Vec<f64> {
             } else {
                 FORCE_PERTURBATION_N
             };
-            v + half_width * rng.symmetric_unit()
+            v + half_width * rng.uniform(-1.0, 1.0)
         })
         .collect()
 }

@@ -1,0 +1,99 @@
+//! The robot's stiffness controller (MODEL.md §3.4): the massless gripper body is pulled by
+//! K(q_G^cmd − q_G) + F_ff, and that wrench reaches the tool only through the grasp.
+
+use std::f64::consts::{PI, TAU};
+
+use super::geometry::rotate;
+
+/// What the robot is asked to do during one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GripperCommand {
+    /// Commanded gripper pose (x_G, y_G, θ_G) in Σ_W (m, m, rad).
+    pub pose: [f64; 3],
+    /// Feed-forward wrench F_ff on the gripper in Σ_W (N, N, N·m).
+    pub wrench: [f64; 3],
+}
+
+impl GripperCommand {
+    /// Stay at `pose` with no feed-forward wrench.
+    pub fn hold(pose: [f64; 3]) -> Self {
+        Self {
+            pose,
+            wrench: [0.0; 3],
+        }
+    }
+
+    /// The command of a plan knot: pose and F_ff = (R(θ_G,cmd) u, 0), with u = w_G the
+    /// gripper's force on the tool in Σ_G (MODEL.md §3.4).
+    pub fn from_plan(pose: [f64; 3], u_gripper_n: [f64; 2]) -> Self {
+        let f = rotate(pose[2], u_gripper_n);
+        Self {
+            pose,
+            wrench: [f[0], f[1], 0.0],
+        }
+    }
+
+    pub(crate) fn is_finite(&self) -> bool {
+        self.pose.iter().chain(&self.wrench).all(|v| v.is_finite())
+    }
+}
+
+/// The wrench K(q_G^cmd − q_G) + F_ff at the current gripper pose (the constant part of the
+/// spring force over the step; its K Δq_G part is the program's quadratic term).
+///
+/// The angle error is wrapped to (−π, π]: a command given 2π away from the gripper means the
+/// same orientation, and the real controller turns the short way.
+pub(crate) fn spring_wrench(
+    stiffness: [f64; 3],
+    cmd: &GripperCommand,
+    gripper: [f64; 3],
+) -> [f64; 3] {
+    let error = [
+        cmd.pose[0] - gripper[0],
+        cmd.pose[1] - gripper[1],
+        wrap_angle(cmd.pose[2] - gripper[2]),
+    ];
+    [0, 1, 2].map(|k| stiffness[k] * error[k] + cmd.wrench[k])
+}
+
+/// `angle` mapped to (−π, π].
+pub(crate) fn wrap_angle(angle_rad: f64) -> f64 {
+    let wrapped = angle_rad - TAU * ((angle_rad + PI) / TAU).floor();
+    // floor puts exactly +π at −π; keep +π so that wrapping is the identity on (−π, π].
+    if wrapped == -PI {
+        PI
+    } else {
+        wrapped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_is_identity_inside_and_short_way_outside() {
+        assert_eq!(wrap_angle(0.3), 0.3);
+        assert_eq!(wrap_angle(PI), PI);
+        assert!((wrap_angle(TAU + 0.1) - 0.1).abs() < 1e-12);
+        assert!((wrap_angle(-PI - 0.1) - (PI - 0.1)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn spring_plus_feed_forward() {
+        let cmd = GripperCommand {
+            pose: [0.01, 0.0, 0.1],
+            wrench: [0.5, -1.0, 0.02],
+        };
+        let w = spring_wrench([300.0, 300.0, 50.0], &cmd, [0.0, 0.002, 0.0]);
+        assert!((w[0] - 3.5).abs() < 1e-12);
+        assert!((w[1] - (-1.6)).abs() < 1e-12);
+        assert!((w[2] - 5.02).abs() < 1e-12);
+    }
+
+    #[test]
+    fn plan_feed_forward_is_u_rotated_into_the_world() {
+        let cmd = GripperCommand::from_plan([0.0, 0.0, std::f64::consts::FRAC_PI_2], [1.0, 2.0]);
+        assert!((cmd.wrench[0] + 2.0).abs() < 1e-12 && (cmd.wrench[1] - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,248 @@
+//! Disturbances of MODEL.md §3.6, parsed from the CLI syntax:
+//!
+//! - `slip:10deg` (or `slip:0.17rad`): initial in-grasp rotation θ_S0;
+//! - `push:object:t=40:F=1.5[:T=0.5][:dir=0][:at=0.05,0.075]`: a force on the
+//!   object, F(t) = F sin²(π(t − t_d)/T) on [t_d, t_d + T], along the world
+//!   direction `dir` (degrees, 0 = +x: restoring; negative F pushes the other
+//!   way), applied at `at` in Σ_O (default: the COM);
+//! - `knock:tool:t=40:F=-1.0[:T=0.5][:at=0.05]`: the same profile on the tool,
+//!   along the tip-plane tangent x_T (⟂ to the push), `at` metres behind the
+//!   tip along the tool axis (default 0.05 m).
+//!
+//! Several may be combined.
+
+use std::f64::consts::PI;
+
+use crate::plant::{Body, ExternalForce};
+use crate::scenario::Scenario;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Disturbance {
+    InitialSlip { theta_s0_rad: f64 },
+    Push(ForcePulse),
+}
+
+/// A sin² force pulse on one body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForcePulse {
+    pub body: Body,
+    pub start_s: f64,
+    pub duration_s: f64,
+    pub peak_n: f64,
+    /// Unit direction: world frame for the object, Σ_T for the tool.
+    pub direction: [f64; 2],
+    /// Application point in the body frame.
+    pub point_body_m: [f64; 2],
+}
+
+impl ForcePulse {
+    pub fn magnitude_n(&self, time_s: f64) -> f64 {
+        let u = (time_s - self.start_s) / self.duration_s;
+        if (0.0..=1.0).contains(&u) {
+            self.peak_n * (PI * u).sin().powi(2)
+        } else {
+            0.0
+        }
+    }
+
+    /// The force at `time_s`, given the tool angle (for tool-frame directions).
+    pub fn external_force(&self, time_s: f64, theta_t_rad: f64) -> Option<ExternalForce> {
+        let f = self.magnitude_n(time_s);
+        if f == 0.0 {
+            return None;
+        }
+        let d = match self.body {
+            Body::Tool => {
+                let (s, c) = theta_t_rad.sin_cos();
+                [
+                    c * self.direction[0] - s * self.direction[1],
+                    s * self.direction[0] + c * self.direction[1],
+                ]
+            }
+            Body::Object => self.direction,
+        };
+        Some(ExternalForce {
+            body: self.body,
+            point_body_m: self.point_body_m,
+            force_world_n: [f * d[0], f * d[1]],
+        })
+    }
+}
+
+/// A disturbance spec that cannot be parsed, with the reason.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DisturbanceError {
+    pub spec: String,
+    pub reason: String,
+}
+
+impl std::fmt::Display for DisturbanceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "disturbance `{}`: {}", self.spec, self.reason)
+    }
+}
+
+impl std::error::Error for DisturbanceError {}
+
+pub fn parse(spec: &str, s: &Scenario) -> Result<Disturbance, DisturbanceError> {
+    let fail = |reason: &str| DisturbanceError {
+        spec: spec.to_owned(),
+        reason: reason.to_owned(),
+    };
+    let mut parts = spec.split(':');
+    match parts.next() {
+        Some("slip") => {
+            let value = parts
+                .next()
+                .ok_or_else(|| fail("expected slip:<angle>deg"))?;
+            let theta = parse_angle(value).ok_or_else(|| fail("angle must end in deg or rad"))?;
+            Ok(Disturbance::InitialSlip {
+                theta_s0_rad: theta,
+            })
+        }
+        Some(kind @ ("push" | "knock")) => {
+            let body = match parts.next() {
+                Some("object") => Body::Object,
+                Some("tool") => Body::Tool,
+                _ => return Err(fail("expected push:object:... or knock:tool:...")),
+            };
+            let fields: Vec<&str> = parts.collect();
+            pulse(kind, body, &fields, s)
+                .map(Disturbance::Push)
+                .map_err(|r| fail(&r))
+        }
+        _ => Err(fail("must start with slip:, push: or knock:")),
+    }
+}
+
+fn parse_angle(value: &str) -> Option<f64> {
+    let number = |v: &str| v.parse::<f64>().ok().filter(|x| x.is_finite());
+    if let Some(deg) = value.strip_suffix("deg") {
+        number(deg).map(f64::to_radians)
+    } else {
+        value.strip_suffix("rad").and_then(number)
+    }
+}
+
+fn pulse(kind: &str, body: Body, fields: &[&str], s: &Scenario) -> Result<ForcePulse, String> {
+    let mut p = ForcePulse {
+        body,
+        start_s: f64::NAN,
+        duration_s: 0.5,
+        peak_n: f64::NAN,
+        direction: [1.0, 0.0],
+        point_body_m: default_point(body, s),
+    };
+    for field in fields {
+        let (key, value) = field
+            .split_once('=')
+            .ok_or(format!("`{field}` is not key=value"))?;
+        let num = || {
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or(format!("`{key}` needs a number"))
+        };
+        match key {
+            "t" => p.start_s = num()?,
+            "F" => p.peak_n = num()?,
+            "T" => p.duration_s = num()?.max(0.0),
+            "dir" if kind == "push" => {
+                let a = num()?.to_radians();
+                p.direction = [a.cos(), a.sin()];
+            }
+            "at" => p.point_body_m = point(value, body, s)?,
+            other => {
+                return Err(format!(
+                    "unknown field `{other}` (t, F, T, {}at)",
+                    if kind == "push" { "dir, " } else { "" }
+                ))
+            }
+        }
+    }
+    if p.start_s.is_nan() || p.peak_n.is_nan() {
+        return Err("needs t=<s> and F=<N>".into());
+    }
+    if p.duration_s <= 0.0 {
+        return Err("T must be > 0".into());
+    }
+    Ok(p)
+}
+
+fn tool_axis(s: &Scenario) -> [f64; 2] {
+    let [x, y] = s.tool.grasp_m;
+    let n = x.hypot(y).max(1e-12);
+    [x / n, y / n]
+}
+
+fn default_point(body: Body, s: &Scenario) -> [f64; 2] {
+    match body {
+        Body::Tool => {
+            let a = tool_axis(s);
+            [0.05 * a[0], 0.05 * a[1]]
+        }
+        Body::Object => s.object.com_m,
+    }
+}
+
+fn point(value: &str, body: Body, s: &Scenario) -> Result<[f64; 2], String> {
+    let nums: Result<Vec<f64>, _> = value.split(',').map(str::parse::<f64>).collect();
+    let nums = nums.map_err(|_| "`at` needs numbers".to_owned())?;
+    match (body, nums.as_slice()) {
+        (Body::Tool, [d]) => {
+            let a = tool_axis(s);
+            Ok([d * a[0], d * a[1]])
+        }
+        (Body::Object, [x, y]) => Ok([*x, *y]),
+        _ => Err("`at` is <d> behind the tip for the tool, <x>,<y> in Σ_O for the object".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_documented_forms() {
+        let s = Scenario::p0();
+        assert_eq!(
+            parse("slip:10deg", &s).unwrap(),
+            Disturbance::InitialSlip {
+                theta_s0_rad: 10f64.to_radians()
+            }
+        );
+        assert_eq!(
+            parse("slip:-0.1rad", &s).unwrap(),
+            Disturbance::InitialSlip { theta_s0_rad: -0.1 }
+        );
+        let Disturbance::Push(p) = parse("push:object:t=40:F=3", &s).unwrap() else {
+            panic!()
+        };
+        assert_eq!(
+            (p.start_s, p.peak_n, p.point_body_m),
+            (40.0, 3.0, s.object.com_m)
+        );
+        assert!((p.magnitude_n(40.25) - 3.0).abs() < 1e-12);
+        assert_eq!(p.magnitude_n(39.9), 0.0);
+        let Disturbance::Push(k) = parse("knock:tool:t=150:F=-1.0:T=0.5:at=0.08", &s).unwrap()
+        else {
+            panic!()
+        };
+        assert!(
+            (k.point_body_m[1] + 0.08).abs() < 1e-12,
+            "{:?}",
+            k.point_body_m
+        );
+        for bad in [
+            "slip:10",
+            "push:table:t=1:F=1",
+            "push:object:F=1",
+            "knock:tool:t=1:F=x",
+            "push:object:t=1:F=1:T=0",
+            "wobble",
+        ] {
+            assert!(parse(bad, &s).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,377 @@
+//! One simulated trial: plant, sensors, estimator and a controller, stepped
+//! together; a row per plant step and a summary.
+
+use serde::Serialize;
+
+use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator, ToolKinematics};
+use crate::mechanics::{TH_G, TH_O};
+use crate::planner::Plan;
+use crate::plant::{
+    initial_state, ContactMode, ContactPair, ExternalForce, FailureKind, FailureMonitor, Plant,
+    PlantConfig, StepReport, GRIPPER, OBJECT, TOOL,
+};
+use crate::scenario::Scenario;
+use crate::sensors::{
+    Encoder, EncoderConfig, EncoderSample, FaultConfig, FaultModel, TactileConfig, TactileSample,
+    TactileSensor,
+};
+
+use super::disturbance::{Disturbance, ForcePulse};
+use super::open_loop::OpenLoopController;
+use super::reference::Reference;
+
+/// The estimator runs at the paper's MPC rate.
+pub const ESTIMATOR_PERIOD_S: f64 = 0.5;
+/// Success needs |θ_O(T) − θ_O,g| below this (MODEL.md §3.6).
+pub const SUCCESS_TOLERANCE_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+#[derive(Clone, Debug)]
+pub struct TrialConfig {
+    /// The scenario the plant simulates (possibly randomised).
+    pub plant_scenario: Scenario,
+    pub plant: PlantConfig,
+    pub encoder: EncoderConfig,
+    pub tactile: TactileConfig,
+    pub tactile_faults: FaultConfig,
+    pub estimator: EstimatorConfig,
+    pub disturbances: Vec<Disturbance>,
+    pub seed: u64,
+    /// Simulated time; default = the plan's duration.
+    pub duration_s: Option<f64>,
+}
+
+impl TrialConfig {
+    pub fn new(scenario: &Scenario) -> Self {
+        let estimator = EstimatorConfig {
+            floor_height_m: scenario.object.pivot_m[1],
+            prior_size_m: [scenario.object.width_m, scenario.object.height_m],
+            prior_pivot_x_m: scenario.object.pivot_m[0],
+            ..EstimatorConfig::default()
+        };
+        Self {
+            plant_scenario: scenario.clone(),
+            plant: PlantConfig::default(),
+            encoder: EncoderConfig::default(),
+            tactile: TactileConfig::default(),
+            tactile_faults: FaultConfig::default(),
+            estimator,
+            disturbances: Vec::new(),
+            seed: 0,
+            duration_s: None,
+        }
+    }
+
+    fn initial_slip_rad(&self) -> f64 {
+        self.disturbances
+            .iter()
+            .map(|d| match d {
+                Disturbance::InitialSlip { theta_s0_rad } => *theta_s0_rad,
+                Disturbance::Push(_) => 0.0,
+            })
+            .sum()
+    }
+
+    fn pulses(&self) -> impl Iterator<Item = &ForcePulse> {
+        self.disturbances.iter().filter_map(|d| match d {
+            Disturbance::Push(p) => Some(p),
+            Disturbance::InitialSlip { .. } => None,
+        })
+    }
+}
+
+/// One row per plant step.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrialRow {
+    pub t_s: f64,
+    pub theta_o_ref_rad: f64,
+    pub theta_o_rad: f64,
+    pub theta_o_est_rad: f64,
+    pub theta_o_est_std_rad: f64,
+    pub theta_s_rad: f64,
+    pub theta_s_meas_rad: f64,
+    pub theta_g_rad: f64,
+    pub theta_g_ref_rad: f64,
+    pub f_a_normal_n: f64,
+    pub f_a_tangential_n: f64,
+    pub mode_a: &'static str,
+    pub f_b_normal_n: f64,
+    pub f_b_tangential_n: f64,
+    pub mode_b: &'static str,
+    pub grasp_moment_nm: f64,
+    pub grasp_slipping: bool,
+    pub pivot_x_m: f64,
+    pub slip_flag: bool,
+    pub failure: &'static str,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct TrialSummary {
+    pub success: bool,
+    pub failure: Option<String>,
+    pub failure_time_s: Option<f64>,
+    pub final_theta_o_rad: f64,
+    pub goal_theta_o_rad: f64,
+    pub final_theta_s_rad: f64,
+    /// RMS of θ̂_O − θ_O over the estimator updates before any failure.
+    pub estimator_rms_error_rad: f64,
+    pub estimator_updates: usize,
+    pub plant_steps: usize,
+    pub plant_solver_reduced_accuracy_steps: usize,
+    pub simulated_s: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct TrialResult {
+    pub rows: Vec<TrialRow>,
+    pub summary: TrialSummary,
+}
+
+#[derive(Debug)]
+pub enum TrialError {
+    Setup(String),
+    Plant { time_s: f64, message: String },
+}
+
+impl std::fmt::Display for TrialError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrialError::Setup(m) => write!(f, "trial setup: {m}"),
+            TrialError::Plant { time_s, message } => {
+                write!(f, "plant failed at t = {time_s:.2} s: {message}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TrialError {}
+
+fn setup<E: std::fmt::Display>(e: E) -> TrialError {
+    TrialError::Setup(e.to_string())
+}
+
+/// Latest sensor readings and the estimator, updated as the plant steps.
+struct Perception {
+    encoder: Encoder,
+    tactile: TactileSensor,
+    estimator: TactileEstimator,
+    tool: ToolKinematics,
+    last_encoder: Option<EncoderSample>,
+    last_tactile: Option<TactileSample>,
+    next_update_s: f64,
+    errors: Vec<f64>,
+}
+
+impl Perception {
+    fn new(c: &TrialConfig, nominal: &Scenario) -> Result<Self, TrialError> {
+        let no_faults = FaultModel::new(FaultConfig::default(), c.seed ^ 0x51).map_err(setup)?;
+        let faults = FaultModel::new(c.tactile_faults.clone(), c.seed ^ 0x52).map_err(setup)?;
+        Ok(Self {
+            encoder: Encoder::new(c.encoder.clone(), no_faults, c.seed ^ 0x53).map_err(setup)?,
+            tactile: TactileSensor::new(c.tactile.clone(), faults, c.seed ^ 0x54).map_err(setup)?,
+            estimator: TactileEstimator::new(c.estimator.clone()).map_err(setup)?,
+            tool: ToolKinematics::from_params(&nominal.model_params()),
+            last_encoder: None,
+            last_tactile: None,
+            next_update_s: 0.0,
+            errors: Vec::new(),
+        })
+    }
+
+    fn observe(&mut self, time_s: f64, report: &StepReport, theta_s0_rad: f64) {
+        let gripper: [f64; 3] = std::array::from_fn(|i| report.q[GRIPPER + i]);
+        if let Some(s) = self.encoder.observe(time_s, gripper).pop() {
+            self.last_encoder = Some(s);
+        }
+        // GelSlim reads the rotation relative to its imprint at t = 0.
+        let relative = report.theta_s_rad - theta_s0_rad;
+        if let Some(s) = self
+            .tactile
+            .observe(time_s, relative, report.grasp_wrench[2])
+            .pop()
+        {
+            self.last_tactile = Some(s);
+        }
+    }
+
+    /// Runs the estimator when its period is due; returns the newest estimate.
+    fn update(&mut self, time_s: f64, true_theta_o: f64, failed: bool) -> Option<&Estimate> {
+        if time_s + 1e-9 >= self.next_update_s {
+            self.next_update_s += ESTIMATOR_PERIOD_S;
+            if let Some(e) = self.last_encoder {
+                let m = Measurement {
+                    time_s,
+                    p_s_m: [e.pose[0], e.pose[1]],
+                    theta_g_rad: e.pose[2],
+                    theta_s_rad: self.last_tactile.map_or(f64::NAN, |t| t.theta_s_rad),
+                };
+                if let Ok(est) = self.estimator.push(&m, &self.tool) {
+                    if !failed {
+                        self.errors.push(est.theta_o_rad - true_theta_o);
+                    }
+                }
+            }
+        }
+        self.estimator.estimate()
+    }
+}
+
+/// Runs one open-loop trial of `plan` (planned for `nominal`) in the plant.
+pub fn run_open_loop(
+    nominal: &Scenario,
+    plan: &Plan,
+    c: &TrialConfig,
+) -> Result<TrialResult, TrialError> {
+    let reference = Reference::new(plan);
+    let theta_s0 = c.initial_slip_rad();
+    let start = initial_state(&c.plant_scenario, plan.knots[0][TH_G], theta_s0);
+    let start_gripper: [f64; 3] = std::array::from_fn(|i| start.q[GRIPPER + i]);
+    let mut plant = Plant::new(&c.plant_scenario, &c.plant, start).map_err(setup)?;
+    let controller = OpenLoopController::new(nominal, reference.clone(), start_gripper);
+    let mut perception = Perception::new(c, nominal)?;
+    let mut monitor = FailureMonitor::new(plant.pivot_a_m());
+    let duration = c.duration_s.unwrap_or(reference.duration_s());
+    let steps = (duration / c.plant.step_s).round() as usize;
+    let goal = nominal.task.goal_theta_o_rad;
+    let mut rows = Vec::with_capacity(steps);
+    let mut reduced = 0;
+    let mut last_report = None;
+    for k in 0..steps {
+        let t = k as f64 * c.plant.step_s;
+        let theta_t = plant.state().q[TOOL + 2];
+        let external: Vec<ExternalForce> = c
+            .pulses()
+            .filter_map(|p| p.external_force(t, theta_t))
+            .collect();
+        let report =
+            plant
+                .step(&controller.command(t), &external)
+                .map_err(|e| TrialError::Plant {
+                    time_s: t,
+                    message: e.to_string(),
+                })?;
+        reduced += report.solver_reduced_accuracy as usize;
+        let t_end = report.time_s;
+        let failure = monitor.observe(&report, reference.theta_o_rad(t_end), goal);
+        perception.observe(t_end, &report, theta_s0);
+        let true_theta_o = report.q[OBJECT + 2];
+        let estimate = perception
+            .update(t_end, true_theta_o, failure.is_some())
+            .cloned();
+        rows.push(row(
+            &report,
+            &reference,
+            estimate.as_ref(),
+            perception.last_tactile,
+            failure.map(|f| f.kind),
+        ));
+        last_report = Some(report);
+        if failure.is_some() {
+            break;
+        }
+    }
+    let last = last_report.ok_or_else(|| setup("the trial has no steps"))?;
+    let summary = summarise(&last, &monitor, &perception, goal, rows.len(), reduced);
+    Ok(TrialResult { rows, summary })
+}
+
+fn mode_name(mode: ContactMode) -> &'static str {
+    match mode {
+        ContactMode::Stick => "stick",
+        ContactMode::Slip => "slip",
+        ContactMode::Separated => "separated",
+    }
+}
+
+/// Sums of normal and tangential force and the dominant mode over contacts matching `pick`.
+fn contact_sum(
+    report: &StepReport,
+    pick: impl Fn(&ContactPair) -> bool,
+) -> (f64, f64, &'static str) {
+    let mut n = 0.0;
+    let mut t = 0.0;
+    let mut mode = ContactMode::Separated;
+    for c in report.contacts.iter().filter(|c| pick(&c.pair)) {
+        n += c.normal_force_n;
+        t += c.tangential_force_n;
+        if c.mode == ContactMode::Slip
+            || (c.mode == ContactMode::Stick && mode == ContactMode::Separated)
+        {
+            mode = c.mode;
+        }
+    }
+    (n, t, mode_name(mode))
+}
+
+fn failure_name(kind: FailureKind) -> &'static str {
+    match kind {
+        FailureKind::ContactLost => "contact lost",
+        FailureKind::ObjectFallen => "object fallen",
+        FailureKind::PivotSlipped => "pivot slipped",
+    }
+}
+
+fn row(
+    report: &StepReport,
+    reference: &Reference,
+    estimate: Option<&Estimate>,
+    tactile: Option<TactileSample>,
+    failure: Option<FailureKind>,
+) -> TrialRow {
+    let z_ref = reference.at(report.time_s);
+    let (fa_n, fa_t, mode_a) =
+        contact_sum(report, |p| matches!(p, ContactPair::FloorObject { .. }));
+    let (fb_n, fb_t, mode_b) = contact_sum(report, ContactPair::is_tool_object);
+    TrialRow {
+        t_s: report.time_s,
+        theta_o_ref_rad: z_ref[TH_O],
+        theta_o_rad: report.q[OBJECT + 2],
+        theta_o_est_rad: estimate.map_or(f64::NAN, |e| e.theta_o_rad),
+        theta_o_est_std_rad: estimate.map_or(f64::NAN, |e| e.theta_o_std_rad),
+        theta_s_rad: report.theta_s_rad,
+        theta_s_meas_rad: tactile.map_or(f64::NAN, |s| s.theta_s_rad),
+        theta_g_rad: report.q[GRIPPER + 2],
+        theta_g_ref_rad: z_ref[TH_G],
+        f_a_normal_n: fa_n,
+        f_a_tangential_n: fa_t,
+        mode_a,
+        f_b_normal_n: fb_n,
+        f_b_tangential_n: fb_t,
+        mode_b,
+        grasp_moment_nm: report.grasp_wrench[2],
+        grasp_slipping: report.grasp_slipping,
+        pivot_x_m: report.pivot_a_m[0],
+        slip_flag: estimate.is_some_and(|e| e.slip_detected),
+        failure: failure.map_or("", failure_name),
+    }
+}
+
+fn summarise(
+    last: &StepReport,
+    monitor: &FailureMonitor,
+    perception: &Perception,
+    goal: f64,
+    steps: usize,
+    reduced: usize,
+) -> TrialSummary {
+    let final_theta_o = last.q[OBJECT + 2];
+    let failure = monitor.failure();
+    let errors = &perception.errors;
+    let rms = if errors.is_empty() {
+        f64::NAN
+    } else {
+        (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt()
+    };
+    TrialSummary {
+        success: failure.is_none() && (final_theta_o - goal).abs() < SUCCESS_TOLERANCE_RAD,
+        failure: failure.map(|f| failure_name(f.kind).to_owned()),
+        failure_time_s: failure.map(|f| f.time_s),
+        final_theta_o_rad: final_theta_o,
+        goal_theta_o_rad: goal,
+        final_theta_s_rad: last.theta_s_rad,
+        estimator_rms_error_rad: rms,
+        estimator_updates: errors.len(),
+        plant_steps: steps,
+        plant_solver_reduced_accuracy_steps: reduced,
+        simulated_s: last.time_s,
+    }
+}
