@@ -36,6 +36,17 @@ pub enum Command {
     /// Check the planner's gradient, Jacobian and Hessian by finite differences and with
     /// Ipopt's own derivative checker.
     CheckDerivatives(CheckDerivativesArgs),
+    /// Plan the scenario, then run it in the simulated manipulator (quasi-static plant,
+    /// encoders, GelSlim, tactile estimator) and write sim.csv, summary.json and plots.
+    ///
+    /// Disturbances (repeatable, combinable): `slip:10deg` (initial in-grasp rotation, also
+    /// `rad`); `push:object:t=40:F=1.5[:T=0.5][:dir=0][:at=X,Y]` (a sin² force pulse of peak
+    /// F newtons over T seconds on the object at (X, Y) in its frame, default the COM, along
+    /// the world direction dir in degrees, 0 = +x = restoring); `knock:tool:t=40:F=-1.0[:T=0.5]
+    /// [:at=D]` (the same on the tool, D metres behind the tip, default 0.05, along the tip
+    /// face). A trial that fails (contact lost, object fallen, pivot slipped) still exits 0:
+    /// the outcome is in summary.json.
+    Simulate(SimulateArgs),
     /// Print a man page (roff) for the tool or one of its commands.
     Man(ManArgs),
     /// Print a shell completion script.
@@ -111,6 +122,44 @@ pub struct CheckDerivativesArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The controller that drives the gripper.
+    #[arg(long, value_enum, default_value = "open-loop")]
+    pub controller: Controller,
+    /// A disturbance spec (see above); repeatable.
+    #[arg(long = "disturbance", value_name = "SPEC")]
+    pub disturbances: Vec<String>,
+    /// Seed of the sensor noise and faults (and of --randomize).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Scale μ_A, μ_B, m_O, m_T and the grip force by ±10 % from the seed (MODEL.md §3.6);
+    /// the controller keeps the nominal scenario.
+    #[arg(long)]
+    pub randomize: bool,
+    /// Probability that a GelSlim sample is missing.
+    #[arg(long, value_name = "P", default_value_t = 0.0)]
+    pub tactile_dropout: f64,
+    /// Probability that a GelSlim sample is NaN.
+    #[arg(long, value_name = "P", default_value_t = 0.0)]
+    pub tactile_nan: f64,
+    /// Simulated time in seconds (default: the plan's duration).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f64>,
+    /// Directory for sim.csv, summary.json, theta_o.svg, theta_s.svg, forces.svg.
+    #[arg(long, value_name = "DIR", default_value = "out/sim")]
+    pub out: PathBuf,
+}
+
+/// Controllers available to `simulate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Controller {
+    /// Replay the offline plan through the stiffness controller (the paper's open loop).
+    OpenLoop,
+}
+
+#[derive(Debug, Args)]
 pub struct ManArgs {
     /// The command whose page to print (default: the page of the whole tool).
     #[arg(value_enum, value_name = "COMMAND")]
@@ -123,6 +172,7 @@ pub enum ManPage {
     Plan,
     Catalog,
     CheckDerivatives,
+    Simulate,
     Man,
     Completions,
 }

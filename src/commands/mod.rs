@@ -4,6 +4,7 @@ mod catalog;
 mod check_derivatives;
 mod docs;
 mod plan;
+mod simulate;
 
 use std::process::ExitCode;
 
@@ -15,6 +16,7 @@ pub fn run(command: &Command) -> Result<ExitCode, CliError> {
         Command::Plan(args) => plan::run(args),
         Command::Catalog(args) => catalog::run(args),
         Command::CheckDerivatives(args) => check_derivatives::run(args),
+        Command::Simulate(args) => simulate::run(args),
         Command::Man(args) => docs::man(args),
         Command::Completions(args) => docs::completions(args),
     }

@@ -4,7 +4,8 @@
 //! * [`svg`] with [`ticks`]: a small hand-written line-plot builder (stacked panels, nice axes);
 //! * [`plan_files`] and [`plan_plot`]: `plan.csv`, `plan.json` and `plan.svg` of one [`Plan`];
 //! * [`catalog_outcome`] and [`catalog_files`]: the classified catalogue sweep and its
-//!   `catalog.csv` / `catalog.md`.
+//!   `catalog.csv` / `catalog.md`;
+//! * [`sim_files`]: `sim.csv`, `summary.json` and the plots of one simulated trial.
 //!
 //! [`Plan`]: crate::planner::Plan
 
@@ -12,6 +13,7 @@ pub mod catalog_files;
 pub mod catalog_outcome;
 pub mod plan_files;
 pub mod plan_plot;
+pub mod sim_files;
 pub mod svg;
 pub mod ticks;
 
@@ -21,5 +23,6 @@ pub use catalog_files::{
 pub use catalog_outcome::{count_by, CatalogRow, Outcome, OutcomeCounts};
 pub use plan_files::{plan_csv, plan_json, write_plan_files, PlanFiles, PLAN_CSV_HEADER};
 pub use plan_plot::plan_figure;
+pub use sim_files::{sim_csv, write_sim_files, SimFiles, SIM_CSV_HEADER};
 pub use svg::{Figure, Panel, Series};
 pub use ticks::Axis;

@@ -1,0 +1,113 @@
+//! `simulate`: plan, then run one trial in the simulated manipulator.
+
+use std::fmt::Write;
+use std::process::ExitCode;
+
+use tool_manip::planner::{self, PlannerOptions};
+use tool_manip::plant::randomized;
+use tool_manip::report::{write_sim_files, SimFiles};
+use tool_manip::sensors::FaultConfig;
+use tool_manip::simulation::{parse_disturbance, run_open_loop, TrialConfig, TrialResult};
+
+use crate::cli::SimulateArgs;
+use crate::error::CliError;
+use crate::output::print_text;
+use crate::scenario_input::load_scenario;
+
+pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
+    let scenario = load_scenario(&args.scenario)?;
+    let config = trial_config(args, &scenario)?;
+    let plan = planner::plan(&scenario, &PlannerOptions::default())?;
+    let result =
+        run_open_loop(&scenario, &plan, &config).map_err(|e| CliError::Other(e.to_string()))?;
+    let files = write_sim_files(
+        &result,
+        &scenario,
+        "open-loop",
+        args.seed,
+        &args.disturbances,
+        &args.out,
+    )?;
+    print_text(&summary(&result, &files))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn trial_config(
+    args: &SimulateArgs,
+    scenario: &tool_manip::scenario::Scenario,
+) -> Result<TrialConfig, CliError> {
+    let mut config = TrialConfig::new(scenario);
+    config.seed = args.seed;
+    if args.randomize {
+        let r = randomized(scenario, args.seed);
+        config.plant = r.config(&config.plant);
+        config.plant_scenario = r.scenario;
+    }
+    for spec in &args.disturbances {
+        let d =
+            parse_disturbance(spec, scenario).map_err(|e| CliError::InvalidInput(e.to_string()))?;
+        config.disturbances.push(d);
+    }
+    config.tactile_faults = FaultConfig {
+        dropout_probability: args.tactile_dropout,
+        nan_probability: args.tactile_nan,
+        ..FaultConfig::default()
+    };
+    config
+        .tactile_faults
+        .validate()
+        .map_err(|e| CliError::InvalidInput(e.to_string()))?;
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(CliError::InvalidInput(format!(
+                "--duration {d}: must be a positive number of seconds"
+            )));
+        }
+        config.duration_s = Some(d);
+    }
+    Ok(config)
+}
+
+fn summary(result: &TrialResult, files: &SimFiles) -> String {
+    let s = &result.summary;
+    let mut out = String::new();
+    let outcome = match (&s.failure, s.success) {
+        (Some(f), _) => format!(
+            "FAILED: {f} at t = {:.2} s",
+            s.failure_time_s.unwrap_or(f64::NAN)
+        ),
+        (None, true) => "success".to_owned(),
+        (None, false) => "FAILED: goal not reached".to_owned(),
+    };
+    let _ = writeln!(out, "outcome     {outcome}");
+    let _ = writeln!(
+        out,
+        "object      θ_O = {:.2}° at t = {:.1} s (goal {:.2}°), θ_S = {:.2}°",
+        s.final_theta_o_rad.to_degrees(),
+        s.simulated_s,
+        s.goal_theta_o_rad.to_degrees(),
+        s.final_theta_s_rad.to_degrees()
+    );
+    let _ = writeln!(
+        out,
+        "estimator   RMS error {:.3}° over {} updates",
+        s.estimator_rms_error_rad.to_degrees(),
+        s.estimator_updates
+    );
+    let paths = [
+        &files.csv,
+        &files.json,
+        &files.theta_o_svg,
+        &files.theta_s_svg,
+        &files.forces_svg,
+    ];
+    for (i, path) in paths.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{:<11} {}",
+            if i == 0 { "wrote" } else { "" },
+            path.display()
+        );
+    }
+    out
+}

@@ -1,0 +1,76 @@
+//! `simulate`: the open-loop P0 run writes its files and succeeds; a 10°
+//! initial in-grasp rotation fails; bad disturbance specs are invalid input.
+
+mod common;
+
+use common::{run_in, stderr, Scratch};
+
+fn summary(dir: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+#[test]
+fn open_loop_p0_succeeds_and_writes_every_file() {
+    let scratch = Scratch::new("simulate-p0");
+    let out = run_in(scratch.path(), &["simulate", "--out", "sim"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let dir = scratch.path().join("sim");
+    for f in [
+        "sim.csv",
+        "summary.json",
+        "theta_o.svg",
+        "theta_s.svg",
+        "forces.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+    let csv = std::fs::read_to_string(dir.join("sim.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        tool_manip::report::SIM_CSV_HEADER
+    );
+    assert_eq!(csv.lines().count(), 4001, "header + 4000 steps of 0.05 s");
+    let s = summary(&dir);
+    assert_eq!(s["summary"]["success"], true, "{s}");
+    assert!(s["summary"]["estimator_rms_error_rad"].as_f64().unwrap() < 1f64.to_radians());
+}
+
+#[test]
+fn ten_degree_initial_slip_fails_open_loop() {
+    let scratch = Scratch::new("simulate-slip");
+    let out = run_in(
+        scratch.path(),
+        &[
+            "simulate",
+            "--disturbance",
+            "slip:10deg",
+            "--seed",
+            "3",
+            "--out",
+            "sim",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "a failed trial is still a finished simulation: {}",
+        stderr(&out)
+    );
+    let s = summary(&scratch.path().join("sim"));
+    assert_eq!(s["summary"]["success"], false, "{s}");
+    assert!(s["summary"]["failure"].is_string());
+    assert_eq!(s["disturbances"][0], "slip:10deg");
+}
+
+#[test]
+fn bad_disturbance_is_invalid_input() {
+    let scratch = Scratch::new("simulate-bad");
+    for spec in ["slip:10", "push:table:t=1:F=1", "knock:tool:F=1"] {
+        let out = run_in(scratch.path(), &["simulate", "--disturbance", spec]);
+        assert_eq!(out.status.code(), Some(2), "{spec}: {}", stderr(&out));
+        assert!(stderr(&out).contains(spec), "{spec}: {}", stderr(&out));
+    }
+    let out = run_in(scratch.path(), &["simulate", "--tactile-dropout", "1.5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("dropout"), "{}", stderr(&out));
+}
