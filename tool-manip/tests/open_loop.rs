@@ -60,3 +60,55 @@ fn p0_open_loop_with_10_degree_initial_slip_loses_contact() {
         r.summary
     );
 }
+
+/// Time from A's first 1 mm of sliding to the estimator's slip flag.
+fn slip_flag_delay_s(push_n: f64) -> f64 {
+    let mut s = Scenario::p0();
+    s.apply_override("floor.mu=0.4").unwrap();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let mut c = TrialConfig::new(&s);
+    let spec = format!("push:object:t=40:F={push_n}:T=3:at=0.1,0.01");
+    c.disturbances = vec![parse_disturbance(&spec, &s).unwrap()];
+    c.duration_s = Some(60.0);
+    let r = run_open_loop(&s, &p, &c).unwrap();
+    assert_eq!(
+        r.summary.failure.as_deref(),
+        Some("pivot slipped"),
+        "{:?}",
+        r.summary
+    );
+    let x0 = r.rows[0].pivot_x_m;
+    let moved = r
+        .rows
+        .iter()
+        .find(|row| (row.pivot_x_m - x0).abs() > 1e-3)
+        .unwrap()
+        .t_s;
+    let flagged = r
+        .rows
+        .iter()
+        .find(|row| row.slip_flag)
+        .expect("slip is flagged")
+        .t_s;
+    assert!(
+        r.rows
+            .iter()
+            .filter(|row| row.t_s < moved)
+            .all(|row| !row.slip_flag),
+        "no false flag before the slide"
+    );
+    flagged - moved
+}
+
+#[test]
+fn estimator_flags_the_pivot_sliding() {
+    // A push low on the box slides A along the floor (μ_A = 0.4).
+    let moderate = slip_flag_delay_s(-2.0);
+    assert!(
+        moderate <= 1.0,
+        "flagged {moderate:.2} s after A moved 1 mm"
+    );
+    // A harder push slides faster; the 2 Hz residual test then needs longer.
+    let hard = slip_flag_delay_s(-4.0);
+    assert!(hard <= 2.5, "flagged {hard:.2} s after A moved 1 mm");
+}

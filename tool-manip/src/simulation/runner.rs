@@ -38,6 +38,9 @@ pub struct TrialConfig {
     pub seed: u64,
     /// Simulated time; default = the plan's duration.
     pub duration_s: Option<f64>,
+    /// Keep simulating this long after the first failure (to show what the
+    /// estimator does then), then stop.
+    pub post_failure_s: f64,
 }
 
 impl TrialConfig {
@@ -58,6 +61,7 @@ impl TrialConfig {
             disturbances: Vec::new(),
             seed: 0,
             duration_s: None,
+            post_failure_s: 5.0,
         }
     }
 
@@ -265,7 +269,7 @@ pub fn run_open_loop(
             failure.map(|f| f.kind),
         ));
         last_report = Some(report);
-        if failure.is_some() {
+        if failure.is_some_and(|f| t_end >= f.time_s + c.post_failure_s) {
             break;
         }
     }
