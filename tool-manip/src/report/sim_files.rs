@@ -17,7 +17,8 @@ use super::svg::{Figure, Panel, Series};
 pub const SIM_CSV_HEADER: &str =
     "t_s,theta_o_ref_rad,theta_o_rad,theta_o_est_rad,theta_o_est_std_rad,\
 theta_s_rad,theta_s_meas_rad,theta_g_rad,theta_g_ref_rad,f_a_normal_n,f_a_tangential_n,mode_a,\
-f_b_normal_n,f_b_tangential_n,mode_b,grasp_moment_nm,grasp_slipping,pivot_x_m,slip_flag,failure";
+f_b_normal_n,f_b_tangential_n,mode_b,grasp_moment_nm,grasp_slipping,pivot_x_m,slip_flag,failure,\
+ctrl_iterations,ctrl_solve_time_s,ctrl_status,ctrl_fallback";
 
 /// Plots use every n-th row (0.2 s at the default 0.05 s step).
 const PLOT_STRIDE: usize = 4;
@@ -37,11 +38,15 @@ pub fn sim_csv(rows: &[TrialRow]) -> String {
     for r in rows {
         let _ = writeln!(
             out,
-            "{:.3},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{:.6e},{:.6e},{},{:.6e},{},{:.6e},{},{}",
+            "{:.3},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{:.6e},{:.6e},{},{:.6e},{},{:.6e},{},{},{},{},{},{}",
             r.t_s, r.theta_o_ref_rad, r.theta_o_rad, r.theta_o_est_rad, r.theta_o_est_std_rad,
             r.theta_s_rad, r.theta_s_meas_rad, r.theta_g_rad, r.theta_g_ref_rad,
             r.f_a_normal_n, r.f_a_tangential_n, r.mode_a, r.f_b_normal_n, r.f_b_tangential_n, r.mode_b,
-            r.grasp_moment_nm, r.grasp_slipping, r.pivot_x_m, r.slip_flag, r.failure
+            r.grasp_moment_nm, r.grasp_slipping, r.pivot_x_m, r.slip_flag, r.failure,
+            r.ctrl_iterations.map_or(String::new(), |i| i.to_string()),
+            r.ctrl_solve_time_s.map_or(String::new(), |t| format!("{t:.6e}")),
+            r.ctrl_status,
+            r.ctrl_fallback
         );
     }
     out
@@ -127,7 +132,7 @@ pub fn theta_s_figure(rows: &[TrialRow]) -> Figure {
         .series(series(rows, "θ_S true", |r| deg(r.theta_s_rad)))
         .series(series(
             rows,
-            "θ_S measured (GelSlim, relative to t = 0)",
+            "θ_S measured (GelSlim, relative to the nominal grasp)",
             |r| deg(r.theta_s_meas_rad),
         ));
     let gripper = Panel::new("Gripper angle")

@@ -1,15 +1,17 @@
 //! Simulated trials: the offline plan replayed open loop (and, later, the
 //! closed loop) in the quasi-static plant with sensors and the estimator.
 
+mod controller;
 mod disturbance;
 mod open_loop;
 mod reference;
 mod runner;
 
+pub use controller::{Controller, Sensed, SolveRecord};
 pub use disturbance::{parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse};
 pub use open_loop::{knot_gripper_pose, OpenLoopController};
 pub use reference::Reference;
 pub use runner::{
-    run_open_loop, TrialConfig, TrialError, TrialResult, TrialRow, TrialSummary,
+    run_open_loop, run_trial, TrialConfig, TrialError, TrialResult, TrialRow, TrialSummary,
     ESTIMATOR_PERIOD_S, SUCCESS_TOLERANCE_RAD,
 };

@@ -16,6 +16,7 @@ use crate::sensors::{
     TactileSensor,
 };
 
+use super::controller::{Controller, Sensed, SolveRecord};
 use super::disturbance::{Disturbance, ForcePulse};
 use super::open_loop::OpenLoopController;
 use super::reference::Reference;
@@ -106,6 +107,11 @@ pub struct TrialRow {
     pub pivot_x_m: f64,
     pub slip_flag: bool,
     pub failure: &'static str,
+    /// Controller solve made at this step (closed loop), if any.
+    pub ctrl_iterations: Option<usize>,
+    pub ctrl_solve_time_s: Option<f64>,
+    pub ctrl_status: String,
+    pub ctrl_fallback: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -181,16 +187,17 @@ impl Perception {
         })
     }
 
-    fn observe(&mut self, time_s: f64, report: &StepReport, theta_s0_rad: f64) {
+    fn observe(&mut self, time_s: f64, report: &StepReport) {
         let gripper: [f64; 3] = std::array::from_fn(|i| report.q[GRIPPER + i]);
         if let Some(s) = self.encoder.observe(time_s, gripper).pop() {
             self.last_encoder = Some(s);
         }
-        // GelSlim reads the rotation relative to its imprint at t = 0.
-        let relative = report.theta_s_rad - theta_s0_rad;
+        // GelSlim reads the rotation relative to the imprint of the nominal
+        // grasp, taken before the tool was disturbed: an initial in-grasp
+        // rotation (D1) is measured, which is what lets a closed loop react.
         if let Some(s) = self
             .tactile
-            .observe(time_s, relative, report.grasp_wrench[2])
+            .observe(time_s, report.theta_s_rad, report.grasp_wrench[2])
             .pop()
         {
             self.last_tactile = Some(s);
@@ -225,12 +232,30 @@ pub fn run_open_loop(
     plan: &Plan,
     c: &TrialConfig,
 ) -> Result<TrialResult, TrialError> {
+    run_trial(nominal, plan, c, |s, reference, start_gripper| {
+        Ok(Box::new(OpenLoopController::new(
+            s,
+            reference,
+            start_gripper,
+        )))
+    })
+}
+
+/// Runs one trial of `plan` (planned for `nominal`) with the controller that
+/// `make` builds from the nominal scenario, the reference and the gripper pose
+/// at which the robot found the contact.
+pub fn run_trial<'a>(
+    nominal: &Scenario,
+    plan: &Plan,
+    c: &TrialConfig,
+    make: impl FnOnce(&Scenario, Reference, [f64; 3]) -> Result<Box<dyn Controller + 'a>, TrialError>,
+) -> Result<TrialResult, TrialError> {
     let reference = Reference::new(plan);
     let theta_s0 = c.initial_slip_rad();
     let start = initial_state(&c.plant_scenario, plan.knots[0][TH_G], theta_s0);
     let start_gripper: [f64; 3] = std::array::from_fn(|i| start.q[GRIPPER + i]);
     let mut plant = Plant::new(&c.plant_scenario, &c.plant, start).map_err(setup)?;
-    let controller = OpenLoopController::new(nominal, reference.clone(), start_gripper);
+    let mut controller = make(nominal, reference.clone(), start_gripper)?;
     let mut perception = Perception::new(c, nominal)?;
     let mut monitor = FailureMonitor::new(plant.pivot_a_m());
     let duration = c.duration_s.unwrap_or(reference.duration_s());
@@ -246,28 +271,36 @@ pub fn run_open_loop(
             .pulses()
             .filter_map(|p| p.external_force(t, theta_t))
             .collect();
-        let report =
-            plant
-                .step(&controller.command(t), &external)
-                .map_err(|e| TrialError::Plant {
-                    time_s: t,
-                    message: e.to_string(),
-                })?;
+        let sensed = Sensed {
+            estimate: perception.estimator.estimate(),
+            encoder: perception.last_encoder,
+            tactile: perception.last_tactile,
+        };
+        let command = controller.command(t, &sensed);
+        let solve = controller.last_solve();
+        let report = plant
+            .step(&command, &external)
+            .map_err(|e| TrialError::Plant {
+                time_s: t,
+                message: e.to_string(),
+            })?;
         reduced += report.solver_reduced_accuracy as usize;
         let t_end = report.time_s;
         let failure = monitor.observe(&report, reference.theta_o_rad(t_end), goal);
-        perception.observe(t_end, &report, theta_s0);
+        perception.observe(t_end, &report);
         let true_theta_o = report.q[OBJECT + 2];
         let estimate = perception
             .update(t_end, true_theta_o, failure.is_some())
             .cloned();
-        rows.push(row(
+        let mut r = row(
             &report,
             &reference,
             estimate.as_ref(),
             perception.last_tactile,
             failure.map(|f| f.kind),
-        ));
+        );
+        record_solve(&mut r, solve);
+        rows.push(r);
         last_report = Some(report);
         if failure.is_some_and(|f| t_end >= f.time_s + c.post_failure_s) {
             break;
@@ -314,6 +347,15 @@ fn failure_name(kind: FailureKind) -> &'static str {
     }
 }
 
+fn record_solve(row: &mut TrialRow, solve: Option<SolveRecord>) {
+    if let Some(s) = solve {
+        row.ctrl_iterations = Some(s.iterations);
+        row.ctrl_solve_time_s = Some(s.solve_time_s);
+        row.ctrl_status = s.status;
+        row.ctrl_fallback = s.fallback;
+    }
+}
+
 fn row(
     report: &StepReport,
     reference: &Reference,
@@ -346,6 +388,10 @@ fn row(
         pivot_x_m: report.pivot_a_m[0],
         slip_flag: estimate.is_some_and(|e| e.slip_detected),
         failure: failure.map_or("", failure_name),
+        ctrl_iterations: None,
+        ctrl_solve_time_s: None,
+        ctrl_status: String::new(),
+        ctrl_fallback: false,
     }
 }
 
