@@ -47,6 +47,8 @@ pub enum Command {
     /// face). A trial that fails (contact lost, object fallen, pivot slipped) still exits 0:
     /// the outcome is in summary.json.
     Simulate(SimulateArgs),
+    /// Run the paper's experiments in simulation (Table II; Figs. 4-5).
+    Experiment(ExperimentArgs),
     /// Print a man page (roff) for the tool or one of its commands.
     Man(ManArgs),
     /// Print a shell completion script.
@@ -157,6 +159,71 @@ pub struct SimulateArgs {
 pub enum Controller {
     /// Replay the offline plan through the stiffness controller (the paper's open loop).
     OpenLoop,
+    /// Tactile estimator + MPC (9) at N = 160, re-planning every 0.5 s (the paper's closed loop).
+    ClosedLoop,
+}
+
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    #[command(subcommand)]
+    pub which: ExperimentCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum ExperimentCommand {
+    /// Table II: open vs closed loop under Disturbance 1 (initial in-grasp rotation 5°, 10°,
+    /// 15°) and Disturbance 2 (an unexpected contact at t = 40 s and 150 s); N seeded,
+    /// parameter-randomised trials per cell. Writes table2.json and table2.md.
+    Table2(Table2Args),
+    /// Figs. 4-5: estimator error in three conditions and the closed loop's θ_O, θ_G under
+    /// contacts at 40 s and 150 s, mean and 95 % band over trials. Writes SVG (and PNG when
+    /// rsvg-convert is installed).
+    Figures(FiguresArgs),
+    /// The sweep that sets Disturbance 2's size: open-loop runs under knocks of growing size.
+    CalibrateD2(CalibrateArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct Table2Args {
+    /// Trials per cell (the paper: 5).
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    pub trials: u32,
+    /// Seed of the first trial (trial k uses seed + k).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Peak force of the Disturbance 2 knock on the tool at both times (N, along −x_T when
+    /// negative); default: calibrated per time by the sweep of `experiment calibrate-d2`.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub d2_knock_n: Option<f64>,
+    /// Worker threads (the plant runs in parallel; Ipopt solves are serialised).
+    #[arg(long, value_name = "N", default_value_t = 2)]
+    pub workers: usize,
+    /// Directory for table2.json and table2.md.
+    #[arg(long, value_name = "DIR", default_value = "out/table2")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// Trials per condition.
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    pub trials: u32,
+    /// Seed of the first trial.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads.
+    #[arg(long, value_name = "N", default_value_t = 2)]
+    pub workers: usize,
+    /// Directory for fig4.svg, fig5.svg (and .png).
+    #[arg(long, value_name = "DIR", default_value = "out/figures")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// Time of the knock (s).
+    #[arg(long, value_name = "SECONDS", default_value_t = 40.0)]
+    pub at: f64,
 }
 
 #[derive(Debug, Args)]
@@ -173,6 +240,7 @@ pub enum ManPage {
     Catalog,
     CheckDerivatives,
     Simulate,
+    Experiment,
     Man,
     Completions,
 }

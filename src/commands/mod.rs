@@ -3,6 +3,8 @@
 mod catalog;
 mod check_derivatives;
 mod docs;
+mod experiment;
+mod figures;
 mod plan;
 mod simulate;
 
@@ -17,6 +19,7 @@ pub fn run(command: &Command) -> Result<ExitCode, CliError> {
         Command::Catalog(args) => catalog::run(args),
         Command::CheckDerivatives(args) => check_derivatives::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Experiment(args) => experiment::run(args),
         Command::Man(args) => docs::man(args),
         Command::Completions(args) => docs::completions(args),
     }

@@ -3,11 +3,14 @@
 use std::fmt::Write;
 use std::process::ExitCode;
 
+use tool_manip::experiments::{run_controller, ControllerKind};
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::plant::randomized;
 use tool_manip::report::{write_sim_files, SimFiles};
 use tool_manip::sensors::FaultConfig;
-use tool_manip::simulation::{parse_disturbance, run_open_loop, TrialConfig, TrialResult};
+use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialResult};
+
+use crate::cli::Controller;
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
@@ -18,12 +21,16 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     let scenario = load_scenario(&args.scenario)?;
     let config = trial_config(args, &scenario)?;
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
-    let result =
-        run_open_loop(&scenario, &plan, &config).map_err(|e| CliError::Other(e.to_string()))?;
+    let kind = match args.controller {
+        Controller::OpenLoop => ControllerKind::OpenLoop,
+        Controller::ClosedLoop => ControllerKind::ClosedLoop,
+    };
+    let result = run_controller(&scenario, &plan, &config, kind)
+        .map_err(|e| CliError::Other(e.to_string()))?;
     let files = write_sim_files(
         &result,
         &scenario,
-        "open-loop",
+        kind.name(),
         args.seed,
         &args.disturbances,
         &args.out,

@@ -6,7 +6,9 @@
 //! [`sensors`] (encoders, GelSlim) and [`rng`] for the simulator.
 
 pub mod estimator;
+pub mod experiments;
 pub mod mechanics;
+pub mod mpc;
 pub mod params;
 pub mod planner;
 pub mod plant;

@@ -13,6 +13,7 @@ pub mod catalog_files;
 pub mod catalog_outcome;
 pub mod plan_files;
 pub mod plan_plot;
+pub mod png;
 pub mod sim_files;
 pub mod svg;
 pub mod ticks;
@@ -21,8 +22,11 @@ pub use catalog_files::{
     catalog_csv, catalog_markdown, write_catalog_files, CatalogFiles, CATALOG_CSV_HEADER,
 };
 pub use catalog_outcome::{count_by, CatalogRow, Outcome, OutcomeCounts};
-pub use plan_files::{plan_csv, plan_json, write_plan_files, PlanFiles, PLAN_CSV_HEADER};
+pub use plan_files::{
+    plan_csv, plan_json, write_plan_files, write_text_file, PlanFiles, PLAN_CSV_HEADER,
+};
 pub use plan_plot::plan_figure;
+pub use png::svg_to_png;
 pub use sim_files::{sim_csv, write_sim_files, SimFiles, SIM_CSV_HEADER};
 pub use svg::{Figure, Panel, Series};
 pub use ticks::Axis;

@@ -110,6 +110,14 @@ pub(crate) fn write_file(path: &Path, text: &str) -> io::Result<()> {
         .map_err(|e| io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display())))
 }
 
+/// Writes `text` to `dir/name`, creating `dir`; returns the path.
+pub fn write_text_file(dir: &Path, name: &str, text: &str) -> io::Result<std::path::PathBuf> {
+    create_dir(dir)?;
+    let path = dir.join(name);
+    write_file(&path, text)?;
+    Ok(path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

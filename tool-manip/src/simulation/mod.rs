@@ -1,12 +1,14 @@
 //! Simulated trials: the offline plan replayed open loop (and, later, the
 //! closed loop) in the quasi-static plant with sensors and the estimator.
 
+mod closed_loop;
 mod controller;
 mod disturbance;
 mod open_loop;
 mod reference;
 mod runner;
 
+pub use closed_loop::ClosedLoopController;
 pub use controller::{Controller, Sensed, SolveRecord};
 pub use disturbance::{parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse};
 pub use open_loop::{knot_gripper_pose, OpenLoopController};

@@ -1,0 +1,191 @@
+//! MPC settings: horizon, weights, rate bounds, the per-step wall-clock budget and the Ipopt
+//! options of cold and warm solves (PERF.md; measured with `cargo bench -p tool-manip --bench
+//! mpc`).
+
+use std::time::Duration;
+
+use ipopt::{OptionValue, Solver};
+
+use super::error::MpcError;
+
+/// Everything the MPC (9) needs besides the scenario and the reference (MODEL.md §2.12).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MpcOptions {
+    /// N: knots z_{t+1}..z_{t+N} in the horizon (160 → an 80 s lookahead at 0.5 s).
+    pub horizon_knots: usize,
+    /// Δt: MPC period and knot spacing [R14].
+    pub period_s: f64,
+    /// q_M: weight of (θ_O,k − θ̄_O,k)² [1/rad²]. q_M ≫ r, or the force cost makes θ_O lag.
+    pub q_m: f64,
+    /// r: weight of ‖u_k‖² [1/N²].
+    pub r: f64,
+    /// ρ_σ: weight of each elastic slack of the first rate row [1/rad].
+    pub slack_weight: f64,
+    /// MPC rate bound / reference rate bound, per second. Must exceed 1, or a lag behind a
+    /// reference that ramps at its own bound can never be recovered (§2.12: 2×).
+    pub rate_factor: f64,
+    /// Wall-clock budget of one solve ([`ipopt::SolveControl::deadline`]); Ipopt stops at the
+    /// first iteration that ends after it, so a step may overrun it by one iteration.
+    pub deadline: Duration,
+    /// Warm-start every step after the first from the previous solution shifted.
+    pub warm_start: bool,
+    pub solver: MpcSolverOptions,
+}
+
+impl Default for MpcOptions {
+    fn default() -> Self {
+        Self {
+            horizon_knots: 160,
+            period_s: 0.5,
+            q_m: 100.0,
+            r: 0.01,
+            slack_weight: 1e3,
+            rate_factor: 2.0,
+            deadline: Duration::from_millis(400),
+            warm_start: true,
+            solver: MpcSolverOptions::default(),
+        }
+    }
+}
+
+impl MpcOptions {
+    /// Range checks; the error names the field.
+    pub fn validate(&self) -> Result<(), MpcError> {
+        let positive = [
+            ("period_s", self.period_s),
+            ("q_m", self.q_m),
+            ("r", self.r),
+            ("slack_weight", self.slack_weight),
+            ("rate_factor", self.rate_factor),
+            ("solver.tol", self.solver.tol),
+            ("solver.cold_mu_init", self.solver.cold_mu_init),
+            ("solver.warm_mu_init", self.solver.warm_mu_init),
+            ("solver.warm_bound_push", self.solver.warm_bound_push),
+            (
+                "solver.warm_mult_bound_push",
+                self.solver.warm_mult_bound_push,
+            ),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(MpcError::invalid(field, format!("{value} must be > 0")));
+            }
+        }
+        if self.horizon_knots < 2 {
+            return Err(MpcError::invalid("horizon_knots", "needs at least 2 knots"));
+        }
+        if self.solver.max_iter < 1 {
+            return Err(MpcError::invalid("solver.max_iter", "must be ≥ 1"));
+        }
+        if self.solver.warm_bound_push >= 0.5 {
+            return Err(MpcError::invalid("solver.warm_bound_push", "must be < 0.5"));
+        }
+        Ok(())
+    }
+}
+
+/// Ipopt options of the MPC solves, chosen on `benches/mpc.rs` (P0, N = 160, 60 steps, 2
+/// cores; iteration counts are load-independent, times moved 1.5× with machine load):
+/// * `mu_strategy monotone`: Ipopt builds the barrier update once, at the first (cold)
+///   solve, and every re-optimisation keeps it, so one strategy serves all steps. Adaptive
+///   halves the cold solve (12 vs 29 iterations) but warm steps take 7 (max 15-23) instead
+///   of 4 (max 8-22) and each iteration is dearer; the cold solve happens once.
+/// * warm `mu_init 1e-8` (PERF.md has 1e-6): 4 iterations median vs 8, and a more accurate
+///   objective at `tol 1e-6` (1.3e-5 from J* vs 1.2e-4 with 1e-6: the bias is ~μ per active
+///   bound); 1e-9 lengthens the tail (p95 10). `warm_start_*_push/frac 1e-6` (1e-3: 6).
+/// * `tol 1e-6`: 1e-8 costs 8-12 warm iterations.
+/// * SCOTCH ordering (`mumps_pivot_order 3`): its 12 ms analysis is paid once, because
+///   re-optimisation with `mumps_permuting_scaling 0` skips MUMPS's analysis, and its
+///   factorisations are 2.5× cheaper than AMD/AMF/METIS here; explicit because `auto`
+///   changes with N. Without the analysis reuse a warm step costs 12 ms more.
+/// * `mumps_scaling 0`, `mumps_permuting_scaling 0`: value-independent analysis (the
+///   condition for the reuse) and less KKT time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MpcSolverOptions {
+    pub tol: f64,
+    pub max_iter: i32,
+    /// `monotone` or `adaptive` (never Mehrotra: it fails on this nonconvex NLP, PERF.md).
+    pub mu_strategy: &'static str,
+    /// MUMPS ICNTL(7): 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD.
+    pub mumps_pivot_order: i32,
+    /// μ of a cold solve (Ipopt's default).
+    pub cold_mu_init: f64,
+    /// μ of a warm solve: the previous solution is already near the optimum.
+    pub warm_mu_init: f64,
+    /// `warm_start_bound_push`, `_bound_frac`, `_slack_bound_push`, `_slack_bound_frac`.
+    pub warm_bound_push: f64,
+    /// `warm_start_mult_bound_push`.
+    pub warm_mult_bound_push: f64,
+    pub print_level: i32,
+    /// Anything else, applied last.
+    pub extra: Vec<(String, OptionValue)>,
+}
+
+impl Default for MpcSolverOptions {
+    fn default() -> Self {
+        Self {
+            tol: 1e-6,
+            max_iter: 200,
+            mu_strategy: "monotone",
+            mumps_pivot_order: 3,
+            cold_mu_init: 0.1,
+            warm_mu_init: 1e-8,
+            warm_bound_push: 1e-6,
+            warm_mult_bound_push: 1e-6,
+            print_level: 0,
+            extra: Vec::new(),
+        }
+    }
+}
+
+/// Which start the next solve uses; `mu_init` differs between the two.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Regime {
+    Cold,
+    Warm,
+}
+
+impl MpcSolverOptions {
+    /// Options that hold for every solve (set once, at construction).
+    pub(crate) fn apply(&self, solver: &mut Solver) -> Result<(), MpcError> {
+        let set = |solver: &mut Solver, name: &str, value: OptionValue| {
+            solver.set_option(name, value).map_err(MpcError::from)
+        };
+        set(solver, "tol", self.tol.into())?;
+        set(solver, "max_iter", self.max_iter.into())?;
+        set(solver, "mu_strategy", self.mu_strategy.into())?;
+        set(solver, "mumps_pivot_order", self.mumps_pivot_order.into())?;
+        // Value-independent analysis: the condition for skipping it on re-optimisation.
+        set(solver, "mumps_permuting_scaling", 0.into())?;
+        set(solver, "mumps_scaling", 0.into())?;
+        for name in [
+            "warm_start_bound_push",
+            "warm_start_bound_frac",
+            "warm_start_slack_bound_push",
+            "warm_start_slack_bound_frac",
+        ] {
+            set(solver, name, self.warm_bound_push.into())?;
+        }
+        set(
+            solver,
+            "warm_start_mult_bound_push",
+            self.warm_mult_bound_push.into(),
+        )?;
+        set(solver, "print_level", self.print_level.into())?;
+        for (name, value) in &self.extra {
+            set(solver, name, value.clone())?;
+        }
+        Ok(())
+    }
+
+    /// The options that differ between a cold and a warm solve.
+    pub(crate) fn apply_regime(&self, solver: &mut Solver, regime: Regime) -> Result<(), MpcError> {
+        let mu_init = match regime {
+            Regime::Cold => self.cold_mu_init,
+            Regime::Warm => self.warm_mu_init,
+        };
+        solver
+            .set_option("mu_init", mu_init)
+            .map_err(MpcError::from)
+    }
+}
