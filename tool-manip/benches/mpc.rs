@@ -156,6 +156,26 @@ fn report(label: &str, samples: &[Sample]) {
     }
 }
 
+/// Machine-readable lines for scripts/bench-vs-casadi (default options).
+fn bench_lines(samples: &[Sample]) {
+    for (name, warm) in [("mpc_cold", false), ("mpc_warm", true)] {
+        let part: Vec<&Sample> = samples.iter().filter(|s| s.warm == warm).collect();
+        if part.is_empty() {
+            continue;
+        }
+        let t: Vec<f64> = part.iter().map(|s| s.solve_ms).collect();
+        let it: Vec<f64> = part.iter().map(|s| s.iterations).collect();
+        println!(
+            "BENCH name={name} median_ms={:.3} p95_ms={:.3} max_ms={:.3} iterations_median={} n={}",
+            quantile(&t, 0.5),
+            quantile(&t, 0.95),
+            quantile(&t, 1.0),
+            quantile(&it, 0.5),
+            part.len()
+        );
+    }
+}
+
 fn with_solver(f: impl FnOnce(&mut MpcSolverOptions)) -> MpcOptions {
     let mut o = MpcOptions::default();
     f(&mut o.solver);
@@ -188,6 +208,13 @@ fn main() {
             },
         ),
     ];
+    bench_lines(&run(
+        &s,
+        &p,
+        MpcOptions::default(),
+        steps,
+        Disturbance::None,
+    ));
     let candidates: Vec<(&str, MpcOptions)> = vec![
         (
             "default (monotone μ, warm μ_init 1e-8, SCOTCH, tol 1e-6)",

@@ -14,6 +14,11 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
@@ -122,6 +127,14 @@ fn main() {
     let best = PlannerOptions::default();
     let samples: Vec<Sample> = (0..repeats).map(|_| cold_once(&s, &best)).collect();
     report("planner default (adaptive, SCOTCH)", &samples);
+    println!(
+        "BENCH name=to_cold median_ms={:.3} p95_ms={:.3} max_ms={:.3} iterations_median={} n={}",
+        median(samples.iter().map(|s| s.wall_ms).collect()),
+        quantile(samples.iter().map(|s| s.wall_ms).collect(), 0.95),
+        quantile(samples.iter().map(|s| s.wall_ms).collect(), 1.0),
+        samples[0].iterations,
+        samples.len()
+    );
     for (label, opts) in [("AMD", &base), ("SCOTCH", &best)] {
         println!("re-solve of the same structure, {label}:");
         resolve_savings(&s, opts, repeats);
