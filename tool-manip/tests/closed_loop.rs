@@ -1,5 +1,6 @@
 //! The closed loop (estimator + MPC) on P0: no disturbance and a 10° initial
-//! in-grasp rotation both succeed (the paper's Table II, closed loop).
+//! in-grasp rotation both succeed (the paper's Table II, closed loop), also
+//! with faulty tactile samples, and every command is finite and in limits.
 
 use tool_manip::experiments::{run_controller, ControllerKind};
 use tool_manip::planner::{plan, PlannerOptions};
@@ -56,5 +57,83 @@ fn closed_loop_p0_without_disturbance_succeeds() {
 #[test]
 fn closed_loop_recovers_from_10_degree_initial_slip() {
     let r = run(&["slip:10deg"], None);
+    assert!(r.summary.success, "{:?}", r.summary);
+}
+
+/// Delegates to the closed loop and checks every command it sends.
+struct Checked {
+    inner: tool_manip::simulation::ClosedLoopController,
+    u_max_n: f64,
+    commands: std::rc::Rc<std::cell::Cell<usize>>,
+}
+
+impl tool_manip::simulation::Controller for Checked {
+    fn command(
+        &mut self,
+        t: f64,
+        sensed: &tool_manip::simulation::Sensed<'_>,
+    ) -> tool_manip::plant::GripperCommand {
+        let c = self.inner.command(t, sensed);
+        assert!(
+            c.pose.iter().chain(&c.wrench).all(|v| v.is_finite()),
+            "t = {t}: {c:?}"
+        );
+        // F_ff = R(θ_G) u with |u_x|, |u_y| ≤ u_max, so |F_ff| ≤ √2 u_max.
+        let f = c.wrench[0].hypot(c.wrench[1]);
+        assert!(
+            f <= std::f64::consts::SQRT_2 * self.u_max_n + 1e-9,
+            "t = {t}: |F_ff| = {f}"
+        );
+        self.commands.set(self.commands.get() + 1);
+        c
+    }
+    fn last_solve(&mut self) -> Option<tool_manip::simulation::SolveRecord> {
+        self.inner.last_solve()
+    }
+}
+
+#[test]
+fn commands_stay_finite_and_in_limits_under_sensor_faults() {
+    use tool_manip::sensors::FaultConfig;
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let mut c = TrialConfig::new(&s);
+    c.disturbances = vec![parse_disturbance("slip:10deg", &s).unwrap()];
+    c.tactile_faults = FaultConfig {
+        dropout_probability: 0.2,
+        burst_probability: 0.01,
+        burst_duration_s: 1.0,
+        spike_probability: 0.02,
+        spike_magnitude: 5f64.to_radians(),
+        nan_probability: 0.05,
+        ..FaultConfig::default()
+    };
+    let commands = std::rc::Rc::new(std::cell::Cell::new(0));
+    let counter = commands.clone();
+    let u_max_n = s.grasp.u_max_n;
+    let r = tool_manip::simulation::run_trial(&s, &p, &c, move |sc, reference, start| {
+        let inner = tool_manip::simulation::ClosedLoopController::new(
+            sc,
+            reference,
+            start,
+            Default::default(),
+        )
+        .map_err(tool_manip::simulation::TrialError::Setup)?;
+        Ok(Box::new(Checked {
+            inner,
+            u_max_n,
+            commands: counter,
+        }))
+    })
+    .unwrap();
+    assert_eq!(
+        commands.get(),
+        r.rows.len(),
+        "every step's command was checked"
+    );
+    println!("faults: {:?}", r.summary);
+    assert!(r.rows.iter().any(|row| row.ctrl_iterations.is_some()));
+    // The MPC gets the median θ_S of the last period, so spikes and NaNs do
+    // not steer it: the 10° slip is still recovered.
     assert!(r.summary.success, "{:?}", r.summary);
 }
