@@ -6,6 +6,7 @@
 //! * [`statics`]: the exact static solve of a knot from its two DOF (θ_O, θ_T);
 //! * [`checks`]: named physical violations and the planner's start/goal feasibility screens.
 
+pub mod chain;
 pub mod checks;
 pub mod geometry;
 pub mod knot;

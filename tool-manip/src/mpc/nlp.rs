@@ -432,9 +432,7 @@ impl Nlp for MpcNlp {
     fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
         let (knots, n) = (&x[..NV * self.layout.knots], self.layout.knots);
         let (knot_rows, rate_rows) = g.split_at_mut(NR * n);
-        for (z, out) in knots.chunks_exact(NV).zip(knot_rows.chunks_exact_mut(NR)) {
-            self.model.rows(z, out);
-        }
+        self.model.chain_rows(knots, knot_rows);
         let sigma = &x[NV * n..];
         rate_rows[0] = x[TH_O] + sigma[SLACK_O_PLUS] - sigma[SLACK_O_MINUS];
         rate_rows[1] = x[TH_T] + sigma[SLACK_T_PLUS] - sigma[SLACK_T_MINUS];
@@ -454,10 +452,7 @@ impl Nlp for MpcNlp {
     ) -> Result<(), EvalError> {
         let n = self.layout.knots;
         let (knot_vals, rate_vals) = values.split_at_mut(self.knot_nnz * n);
-        let knots = x[..NV * n].chunks_exact(NV);
-        for (z, out) in knots.zip(knot_vals.chunks_exact_mut(self.knot_nnz)) {
-            self.model.jacobian_values(z, out);
-        }
+        self.model.chain_jacobian_values(&x[..NV * n], knot_vals);
         let (first, rest) = rate_vals.split_at_mut(FIRST_RATE_NNZ);
         first.copy_from_slice(&[1.0, 1.0, -1.0, 1.0, 1.0, -1.0]);
         for pair in rest.chunks_exact_mut(2) {
@@ -476,15 +471,14 @@ impl Nlp for MpcNlp {
         values: &mut [f64],
     ) -> Result<(), EvalError> {
         let (n, w) = (self.layout.knots, self.weights);
-        let per_knot = self.model.hessian_structure().len();
-        let knots = x[..NV * n].chunks_exact(NV).zip(lambda.chunks_exact(NR));
+        let (theta_o, u_x, u_y) = (self.hess_theta_o, self.hess_u_x, self.hess_u_y);
         // The rate rows are linear and the slacks enter linearly: only the knot blocks.
-        for ((z, l), out) in knots.zip(values.chunks_exact_mut(per_knot)) {
-            self.model.hessian_values(z, l, out);
-            out[self.hess_theta_o] += obj_factor * 2.0 * w.q_m;
-            out[self.hess_u_x] += obj_factor * 2.0 * w.r;
-            out[self.hess_u_y] += obj_factor * 2.0 * w.r;
-        }
+        self.model
+            .chain_hessian_values(&x[..NV * n], &lambda[..NR * n], values, |_, block| {
+                block[theta_o] += obj_factor * 2.0 * w.q_m;
+                block[u_x] += obj_factor * 2.0 * w.r;
+                block[u_y] += obj_factor * 2.0 * w.r;
+            });
         Ok(())
     }
 }

@@ -265,9 +265,7 @@ impl Nlp for TrajectoryNlp {
 
     fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
         let (knot_rows, rate_rows) = g.split_at_mut(NR * self.knots);
-        for (z, out) in x.chunks_exact(NV).zip(knot_rows.chunks_exact_mut(NR)) {
-            self.model.rows(z, out);
-        }
+        self.model.chain_rows(x, knot_rows);
         for (k, out) in rate_rows.chunks_exact_mut(RATE_ROWS).enumerate() {
             let (a, b) = (NV * k, NV * (k + 1));
             out[0] = x[b + TH_O] - x[a + TH_O];
@@ -283,12 +281,7 @@ impl Nlp for TrajectoryNlp {
         values: &mut [f64],
     ) -> Result<(), EvalError> {
         let (knot_vals, rate_vals) = values.split_at_mut(self.knot_nnz * self.knots);
-        for (z, out) in x
-            .chunks_exact(NV)
-            .zip(knot_vals.chunks_exact_mut(self.knot_nnz))
-        {
-            self.model.jacobian_values(z, out);
-        }
+        self.model.chain_jacobian_values(x, knot_vals);
         for out in rate_vals.chunks_exact_mut(2) {
             out[0] = -1.0;
             out[1] = 1.0;
@@ -304,17 +297,16 @@ impl Nlp for TrajectoryNlp {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        let per_knot = self.model.hessian_structure().len();
         let c = self.cost;
-        let knots = x.chunks_exact(NV).zip(lambda.chunks_exact(NR));
-        for (k, ((z, l), out)) in knots.zip(values.chunks_exact_mut(per_knot)).enumerate() {
-            self.model.hessian_values(z, l, out);
-            if k > 0 {
-                out[self.hess_theta_o] += obj_factor * 2.0 * c.q_o;
-            }
-            out[self.hess_u_x] += obj_factor * 2.0 * c.r;
-            out[self.hess_u_y] += obj_factor * 2.0 * c.r;
-        }
+        let (theta_o, u_x, u_y) = (self.hess_theta_o, self.hess_u_x, self.hess_u_y);
+        self.model
+            .chain_hessian_values(x, lambda, values, |k, block| {
+                if k > 0 {
+                    block[theta_o] += obj_factor * 2.0 * c.q_o;
+                }
+                block[u_x] += obj_factor * 2.0 * c.r;
+                block[u_y] += obj_factor * 2.0 * c.r;
+            });
         Ok(())
     }
 }

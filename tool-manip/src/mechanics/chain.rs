@@ -1,0 +1,40 @@
+//! A horizon of identical knots laid out back to back (variables NV per
+//! knot, rows NR per knot): the knot blocks of g, its Jacobian and the
+//! Hessian of the Lagrangian, shared by the trajectory optimisation and the
+//! MPC so that both assemble the same rows the same way.
+
+use super::{KnotModel, NR, NV};
+
+impl KnotModel {
+    /// Rows of every knot of `x` (knot-major) into `out` (NR per knot).
+    pub fn chain_rows(&self, x: &[f64], out: &mut [f64]) {
+        for (z, g) in x.chunks_exact(NV).zip(out.chunks_exact_mut(NR)) {
+            self.rows(z, g);
+        }
+    }
+
+    /// Jacobian values of every knot, `jacobian_structure().len()` per knot.
+    pub fn chain_jacobian_values(&self, x: &[f64], out: &mut [f64]) {
+        let nnz = self.jacobian_structure().len();
+        for (z, v) in x.chunks_exact(NV).zip(out.chunks_exact_mut(nnz)) {
+            self.jacobian_values(z, v);
+        }
+    }
+
+    /// Hessian blocks of every knot (`hessian_structure().len()` per knot),
+    /// then `add_cost(k, block)` adds knot k's cost terms in place.
+    pub fn chain_hessian_values(
+        &self,
+        x: &[f64],
+        lambda: &[f64],
+        out: &mut [f64],
+        mut add_cost: impl FnMut(usize, &mut [f64]),
+    ) {
+        let per_knot = self.hessian_structure().len();
+        let knots = x.chunks_exact(NV).zip(lambda.chunks_exact(NR));
+        for (k, ((z, l), block)) in knots.zip(out.chunks_exact_mut(per_knot)).enumerate() {
+            self.hessian_values(z, l, block);
+            add_cost(k, block);
+        }
+    }
+}
