@@ -120,6 +120,21 @@ fn main() {
             },
         ),
     ];
+    // The default's μ strategy with every ordering (the default itself is SCOTCH).
+    let adaptive = |order: i32| PlannerOptions {
+        mumps_pivot_order: order,
+        ..PlannerOptions::default()
+    };
+    let variants: Vec<(&str, PlannerOptions)> = variants
+        .into_iter()
+        .chain([
+            ("adaptive + AMD", adaptive(0)),
+            ("adaptive + AMF", adaptive(2)),
+            ("adaptive + PORD", adaptive(4)),
+            ("adaptive + METIS", adaptive(5)),
+            ("adaptive + QAMD", adaptive(6)),
+        ])
+        .collect();
     for (label, opts) in &variants {
         let samples: Vec<Sample> = (0..repeats).map(|_| cold_once(&s, opts)).collect();
         report(label, &samples);
