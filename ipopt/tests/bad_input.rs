@@ -1,8 +1,10 @@
 //! Bad problem data is a typed error before Ipopt runs, and never spoils a
 //! later solve.
 
+mod common;
+
 use ipopt::test_problems::Hs071;
-use ipopt::{EvalError, Nlp, ProblemError, SolveControl, SolveError, Solver, Sparsity, WarmStart};
+use ipopt::{Nlp, ProblemError, SolveControl, SolveError, Solver, Sparsity, WarmStart};
 
 /// HS071 with one thing broken.
 #[derive(Clone, Default)]
@@ -19,6 +21,7 @@ struct Broken {
 }
 
 impl Nlp for Broken {
+    forward_to_inner!(inner: objective, gradient, constraints, jacobian_values, hessian_values);
     fn num_variables(&self) -> usize {
         self.n.unwrap_or(4)
     }
@@ -64,28 +67,6 @@ impl Nlp for Broken {
             Some(e) => Some(Sparsity::lower_triangular(5, e).unwrap()),
             None => self.inner.hessian_sparsity(),
         }
-    }
-    fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
-        self.inner.objective(x, n)
-    }
-    fn gradient(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.gradient(x, n, g)
-    }
-    fn constraints(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.constraints(x, n, g)
-    }
-    fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.jacobian_values(x, n, v)
-    }
-    fn hessian_values(
-        &mut self,
-        x: &[f64],
-        n: bool,
-        s: f64,
-        l: &[f64],
-        v: &mut [f64],
-    ) -> Result<(), EvalError> {
-        self.inner.hessian_values(x, n, s, l, v)
     }
 }
 

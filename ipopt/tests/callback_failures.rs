@@ -1,10 +1,12 @@
 //! Callbacks that fail, return NaN or panic: Ipopt stops cleanly, a panic
 //! resumes in the caller, and the next solve works.
 
+mod common;
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use ipopt::test_problems::Hs071;
-use ipopt::{Control, EvalError, Nlp, SolveControl, SolveError, Solver, Sparsity, StopReason};
+use ipopt::{Control, EvalError, Nlp, SolveControl, SolveError, Solver, StopReason};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Where {
@@ -62,26 +64,12 @@ impl Faulty {
 }
 
 impl Nlp for Faulty {
+    forward_to_inner!(inner: variable_bounds, constraint_bounds, initial_point, jacobian_sparsity, hessian_sparsity);
     fn num_variables(&self) -> usize {
         4
     }
     fn num_constraints(&self) -> usize {
         2
-    }
-    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
-        self.inner.variable_bounds(l, u)
-    }
-    fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) {
-        self.inner.constraint_bounds(l, u)
-    }
-    fn initial_point(&self, x: &mut [f64]) {
-        self.inner.initial_point(x)
-    }
-    fn jacobian_sparsity(&self) -> Sparsity {
-        self.inner.jacobian_sparsity()
-    }
-    fn hessian_sparsity(&self) -> Option<Sparsity> {
-        self.inner.hessian_sparsity()
     }
     fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
         let mut v = [self.inner.objective(x, n)?];

@@ -1,10 +1,12 @@
 //! Solves from many threads at once, and a solve nested in a callback.
 //! Debian's MUMPS is not thread-safe: without the global lock this crashes.
 
+mod common;
+
 use std::thread;
 
 use ipopt::test_problems::{Hs007, Hs071};
-use ipopt::{EvalError, Nlp, Solver, Sparsity};
+use ipopt::{EvalError, Nlp, Solver};
 
 #[test]
 fn eight_threads_times_many_solves_all_correct() {
@@ -73,26 +75,12 @@ struct Nesting {
 }
 
 impl Nlp for Nesting {
+    forward_to_inner!(inner: variable_bounds, constraint_bounds, initial_point, jacobian_sparsity, hessian_sparsity, gradient, constraints, jacobian_values, hessian_values);
     fn num_variables(&self) -> usize {
         2
     }
     fn num_constraints(&self) -> usize {
         1
-    }
-    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
-        self.inner.variable_bounds(l, u)
-    }
-    fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) {
-        self.inner.constraint_bounds(l, u)
-    }
-    fn initial_point(&self, x: &mut [f64]) {
-        self.inner.initial_point(x)
-    }
-    fn jacobian_sparsity(&self) -> Sparsity {
-        self.inner.jacobian_sparsity()
-    }
-    fn hessian_sparsity(&self) -> Option<Sparsity> {
-        self.inner.hessian_sparsity()
     }
     fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
         if self.nested_objective.is_none() {
@@ -103,25 +91,6 @@ impl Nlp for Nesting {
             self.nested_objective = Some(s.objective());
         }
         self.inner.objective(x, n)
-    }
-    fn gradient(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.gradient(x, n, g)
-    }
-    fn constraints(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.constraints(x, n, g)
-    }
-    fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.jacobian_values(x, n, v)
-    }
-    fn hessian_values(
-        &mut self,
-        x: &[f64],
-        n: bool,
-        s: f64,
-        l: &[f64],
-        v: &mut [f64],
-    ) -> Result<(), EvalError> {
-        self.inner.hessian_values(x, n, s, l, v)
     }
 }
 

@@ -1,6 +1,8 @@
 //! The finite-difference checkers and Ipopt's own derivative test find a
 //! planted error and a missing pattern entry, and pass a correct problem.
 
+mod common;
+
 use ipopt::derivative_test::{self, Order};
 use ipopt::fd::{check_hessian, check_jacobian, FdOptions};
 use ipopt::test_problems::Hs071;
@@ -15,17 +17,12 @@ struct Wrong {
 }
 
 impl Nlp for Wrong {
+    forward_to_inner!(inner: variable_bounds, constraint_bounds, hessian_sparsity, objective, gradient, constraints);
     fn num_variables(&self) -> usize {
         4
     }
     fn num_constraints(&self) -> usize {
         2
-    }
-    fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
-        self.inner.variable_bounds(l, u)
-    }
-    fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) {
-        self.inner.constraint_bounds(l, u)
     }
     fn initial_point(&self, x: &mut [f64]) {
         x.copy_from_slice(&[1.5, 4.0, 3.5, 1.2]);
@@ -34,18 +31,6 @@ impl Nlp for Wrong {
         let n = if self.drop_entry { 7 } else { 8 };
         let entries: Vec<_> = (0..n).map(|k| (k / 4, k % 4)).collect();
         Sparsity::new(2, 4, &entries).unwrap()
-    }
-    fn hessian_sparsity(&self) -> Option<Sparsity> {
-        self.inner.hessian_sparsity()
-    }
-    fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
-        self.inner.objective(x, n)
-    }
-    fn gradient(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.gradient(x, n, g)
-    }
-    fn constraints(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.constraints(x, n, g)
     }
     fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), EvalError> {
         let mut full = [0.0; 8];
