@@ -66,12 +66,14 @@ INF = math.inf
 # Our option sets, mirrored from the Rust sources at run time (`read_rust_defaults`), falling back
 # to these copies (PlannerOptions::default(), MpcOptions::default(), MpcSolverOptions::default()).
 PLANNER_FALLBACK = {"tol": 1e-9, "max_iter": 3000, "mu_strategy": "adaptive",
-                    "mumps_pivot_order": 3, "mumps_scaling": False}
+                    "mumps_pivot_order": 3, "mumps_scaling": False,
+                    "bound_mult_init_method": "mu-based", "min_refinement_steps": 0}
 MPC_FALLBACK = {"horizon_knots": 160, "period_s": 0.5, "q_m": 100.0, "r": 0.01,
                 "slack_weight": 1e3, "rate_factor": 2.0, "deadline_s": 0.4, "warm_start": True}
 MPC_SOLVER_FALLBACK = {"tol": 1e-6, "max_iter": 200, "mu_strategy": "monotone",
                        "mumps_pivot_order": 3, "cold_mu_init": 0.1, "warm_mu_init": 1e-8,
-                       "warm_bound_push": 1e-6, "warm_mult_bound_push": 1e-6}
+                       "warm_bound_push": 1e-6, "warm_mult_bound_push": 1e-6,
+                       "min_refinement_steps": 0}
 
 
 def _rust_default_block(text: str, type_name: str) -> dict | None:
@@ -136,6 +138,8 @@ def ipopt_option_sets(planner: dict, mpc: dict, mpc_solver: dict) -> dict:
         "tol": planner["tol"], "max_iter": planner["max_iter"],
         "mu_strategy": planner["mu_strategy"], "mumps_pivot_order": planner["mumps_pivot_order"],
         "mumps_scaling": 77 if scaling else 0, "mumps_permuting_scaling": 7 if scaling else 0,
+        "bound_mult_init_method": planner["bound_mult_init_method"],
+        "min_refinement_steps": planner["min_refinement_steps"],
     }
     ms = mpc_solver
     common = {
@@ -147,6 +151,7 @@ def ipopt_option_sets(planner: dict, mpc: dict, mpc_solver: dict) -> dict:
         "warm_start_slack_bound_push": ms["warm_bound_push"],
         "warm_start_slack_bound_frac": ms["warm_bound_push"],
         "warm_start_mult_bound_push": ms["warm_mult_bound_push"],
+        "min_refinement_steps": ms["min_refinement_steps"],
         "max_wall_time": mpc["deadline_s"],
     }
     return {

@@ -5,6 +5,7 @@
 #include <stdint.h>
 
 #include <cstring>
+#include <ctime>
 #include <exception>
 #include <vector>
 
@@ -234,6 +235,32 @@ std::vector<AnalysisRecord> g_analysed;
 bool g_reuse_enabled = true;
 long g_analyses = 0;
 long g_reused = 0;
+long g_factorizations = 0;
+long g_solves = 0;
+double g_analysis_s = 0.0;
+double g_factorization_s = 0.0;
+double g_solve_s = 0.0;
+
+double monotonic_s() {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Counts and times one MUMPS call by phase (jobs 4-6 combine phases; Ipopt
+// 3.11 uses 1, 2 and 3 only, so a combined job is timed as its first phase).
+void account(MUMPS_INT job, double seconds) {
+  if (job == 1 || job == 4 || job == 6) {
+    ++g_analyses;
+    g_analysis_s += seconds;
+  } else if (job == 2 || job == 5) {
+    ++g_factorizations;
+    g_factorization_s += seconds;
+  } else if (job == 3) {
+    ++g_solves;
+    g_solve_s += seconds;
+  }
+}
 
 DmumpsFn real_dmumps() {
   static DmumpsFn fn = reinterpret_cast<DmumpsFn>(dlsym(RTLD_NEXT, "dmumps_c"));
@@ -301,9 +328,10 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
   }
   const MUMPS_INT job = id->job;
   if (job != 2 && job != 3) forget(id);  // init, end, or an analysis about to run
+  const double started = monotonic_s();
   real(id);
+  account(job, monotonic_s() - started);
   if (job == 1) {
-    ++g_analyses;
     if (key != 0 && id->info[0] >= 0) {
       AnalysisRecord rec = {id, key};
       g_analysed.push_back(rec);
@@ -386,7 +414,10 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
       app->initialized = true;
     }
     Ipopt::ApplicationReturnStatus status;
-    long analyses_before = g_analyses, reused_before = g_reused;
+    const long analyses_before = g_analyses, reused_before = g_reused;
+    const long factorizations_before = g_factorizations, solves_before = g_solves;
+    const double analysis_before = g_analysis_s, factorization_before = g_factorization_s,
+                 solve_before = g_solve_s;
     SmartPtr<TNLP> tnlp = GetRawPtr(app->tnlp);
     if (reoptimize) {
       app->app->Options()->SetStringValue("warm_start_same_structure", "yes");
@@ -399,6 +430,11 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
     read_statistics(*app->app, out);
     out->mumps_analyses = static_cast<Int>(g_analyses - analyses_before);
     out->mumps_analyses_reused = static_cast<Int>(g_reused - reused_before);
+    out->mumps_factorizations = static_cast<Int>(g_factorizations - factorizations_before);
+    out->mumps_solves = static_cast<Int>(g_solves - solves_before);
+    out->t_mumps_analysis_s = g_analysis_s - analysis_before;
+    out->t_mumps_factorization_s = g_factorization_s - factorization_before;
+    out->t_mumps_solve_s = g_solve_s - solve_before;
     out->status = static_cast<Int>(status);
     app->tnlp->problem = NULL;
     app->tnlp->out = NULL;

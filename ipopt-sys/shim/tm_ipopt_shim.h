@@ -78,6 +78,13 @@ typedef struct TmSolveOutput {
   Int reoptimized;     /* 1 if ReOptimizeTNLP was used */
   Int mumps_analyses;        /* MUMPS analyses (job 1) run in this solve */
   Int mumps_analyses_reused; /* ... and skipped because unchanged */
+  Int mumps_factorizations;  /* numeric factorisations (job 2) */
+  Int mumps_solves;          /* solves with the factors (job 3) */
+  /* Wall time inside MUMPS per phase (Ipopt's own factorisation timer reads
+   * zero for MUMPS in 3.11). */
+  Number t_mumps_analysis_s;
+  Number t_mumps_factorization_s;
+  Number t_mumps_solve_s;
 } TmSolveOutput;
 
 TmIpoptApp* tm_app_create(void);

@@ -40,6 +40,10 @@ pub struct Timings {
     pub function_evaluations: Duration,
     /// Time inside this crate's callbacks (measured in Rust).
     pub callbacks: Duration,
+    /// Wall time inside MUMPS by phase, measured around each `dmumps_c` call.
+    pub mumps_analysis: Duration,
+    pub mumps_factorization: Duration,
+    pub mumps_solve: Duration,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -69,6 +73,10 @@ pub struct SolveStats {
     /// and analyses skipped because the structure was unchanged.
     pub mumps_analyses: usize,
     pub mumps_analyses_reused: usize,
+    /// MUMPS numeric factorisations (one per inertia-correction trial) and
+    /// solves with the factors (iterative refinement included).
+    pub mumps_factorizations: usize,
+    pub mumps_solves: usize,
 }
 
 /// A solve that ended at a solution (see [`Status::is_success`]).

@@ -383,10 +383,15 @@ fn stats(out: &sys::TmSolveOutput, callback_time: Duration) -> SolveStats {
             pd_system: seconds(out.t_pd_system_s),
             function_evaluations: seconds(out.t_func_evals_s),
             callbacks: callback_time,
+            mumps_analysis: seconds(out.t_mumps_analysis_s),
+            mumps_factorization: seconds(out.t_mumps_factorization_s),
+            mumps_solve: seconds(out.t_mumps_solve_s),
         },
         reoptimized: out.reoptimized != 0,
         mumps_analyses: count(out.mumps_analyses),
         mumps_analyses_reused: count(out.mumps_analyses_reused),
+        mumps_factorizations: count(out.mumps_factorizations),
+        mumps_solves: count(out.mumps_solves),
     }
 }
 

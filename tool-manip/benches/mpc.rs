@@ -40,6 +40,8 @@ struct Sample {
     callbacks_ms: f64,
     analyses: usize,
     reused: usize,
+    factorizations: usize,
+    solves: usize,
 }
 
 impl Sample {
@@ -56,6 +58,8 @@ impl Sample {
             callbacks_ms: ms(t.callbacks),
             analyses: stats.mumps_analyses,
             reused: stats.mumps_analyses_reused,
+            factorizations: stats.mumps_factorizations,
+            solves: stats.mumps_solves,
         }
     }
 }
@@ -140,8 +144,11 @@ fn report(label: &str, samples: &[Sample]) {
         let (t, it) = (col(|s| s.solve_ms), col(|s| s.iterations));
         let analyses: usize = part.iter().map(|s| s.analyses).sum();
         let reused: usize = part.iter().map(|s| s.reused).sum();
+        let per_step = |f: fn(&Sample) -> usize| {
+            part.iter().map(|s| f(s)).sum::<usize>() as f64 / part.len() as f64
+        };
         println!(
-            "  {kind} ×{:<3} solve ms median {:6.1} p95 {:6.1} max {:6.1} | iters median {:3} p95 {:3} max {:3} | median pd-system {:6.1} symbolic {:5.2} callbacks {:5.1} ms | MUMPS analyses {analyses} skipped {reused}",
+            "  {kind} ×{:<3} solve ms median {:6.1} p95 {:6.1} max {:6.1} | iters median {:3} p95 {:3} max {:3} | median pd-system {:6.1} symbolic {:5.2} callbacks {:5.1} ms | MUMPS analyses {analyses} skipped {reused}, per step {:.1} factorisations {:.1} solves",
             part.len(),
             quantile(&t, 0.5),
             quantile(&t, 0.95),
@@ -152,6 +159,8 @@ fn report(label: &str, samples: &[Sample]) {
             quantile(&col(|s| s.pd_ms), 0.5),
             quantile(&col(|s| s.symbolic_ms), 0.5),
             quantile(&col(|s| s.callbacks_ms), 0.5),
+            per_step(|s| s.factorizations),
+            per_step(|s| s.solves),
         );
     }
 }
@@ -225,6 +234,10 @@ fn main() {
             with_solver(|o| o.mu_strategy = "adaptive"),
         ),
         ("warm mu_init 1e-6", with_solver(|o| o.warm_mu_init = 1e-6)),
+        (
+            "min_refinement_steps 1 (Ipopt's default)",
+            with_solver(|o| o.min_refinement_steps = 1),
+        ),
     ];
     for (label, options) in &candidates {
         for (what, d) in disturbances {

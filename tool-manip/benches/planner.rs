@@ -26,8 +26,11 @@ fn ms(d: Duration) -> f64 {
 struct Sample {
     wall_ms: f64,
     iterations: usize,
-    symbolic_ms: f64,
-    pd_ms: f64,
+    analysis_ms: f64,
+    factorizations: usize,
+    factorization_ms: f64,
+    solves: usize,
+    solve_ms: f64,
     callbacks_ms: f64,
     objective: f64,
 }
@@ -38,12 +41,16 @@ fn cold_once(s: &Scenario, opts: &PlannerOptions) -> Sample {
     let mut nlp = TrajectoryNlp::new(s);
     let t0 = Instant::now();
     let plan = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();
-    let t = &plan.stats.timings;
+    let st = &plan.stats;
+    let t = &st.timings;
     Sample {
         wall_ms: ms(t0.elapsed()),
         iterations: plan.iterations,
-        symbolic_ms: ms(t.symbolic_factorization),
-        pd_ms: ms(t.pd_system),
+        analysis_ms: ms(t.mumps_analysis),
+        factorizations: st.mumps_factorizations,
+        factorization_ms: ms(t.mumps_factorization),
+        solves: st.mumps_solves,
+        solve_ms: ms(t.mumps_solve),
         callbacks_ms: ms(t.callbacks),
         objective: plan.objective,
     }
@@ -51,15 +58,31 @@ fn cold_once(s: &Scenario, opts: &PlannerOptions) -> Sample {
 
 fn report(label: &str, samples: &[Sample]) {
     let med = |f: fn(&Sample) -> f64| median(samples.iter().map(f).collect());
+    let first = &samples[0];
     println!(
-        "{label:<34} wall {:7.1} ms  iters {:3}  symbolic {:6.2} ms  pd-system {:7.1} ms  callbacks {:5.1} ms  J {:.9}",
+        "{label:<44} wall {:7.1} ms  iters {:3}  analysis {:5.1} ms  factorisations {:3} {:6.1} ms  solves {:3} {:5.1} ms  callbacks {:4.1} ms  J {:.9}",
         med(|s| s.wall_ms),
-        samples[0].iterations,
-        med(|s| s.symbolic_ms),
-        med(|s| s.pd_ms),
+        first.iterations,
+        med(|s| s.analysis_ms),
+        first.factorizations,
+        med(|s| s.factorization_ms),
+        first.solves,
+        med(|s| s.solve_ms),
         med(|s| s.callbacks_ms),
-        samples[0].objective
+        first.objective
     );
+}
+
+/// Ipopt's own defaults for everything our planner sets (tolerance and limits aside).
+fn ipopt_defaults() -> PlannerOptions {
+    PlannerOptions {
+        mu_strategy: "monotone",
+        mumps_pivot_order: 7,
+        mumps_scaling: true,
+        bound_mult_init_method: "constant",
+        min_refinement_steps: 1,
+        ..PlannerOptions::default()
+    }
 }
 
 fn main() {
@@ -70,78 +93,43 @@ fn main() {
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     println!("P0 TO, N = 160, median of {repeats} cold solves, {cores} cores");
     let s = Scenario::p0();
-    let base = PlannerOptions {
-        mu_strategy: "monotone",
-        mumps_pivot_order: 0,
-        ..PlannerOptions::default()
-    };
-    let variants: Vec<(&str, PlannerOptions)> = vec![
-        ("monotone, AMD, no MUMPS scaling", base.clone()),
-        (
-            "mu adaptive",
-            PlannerOptions {
-                mu_strategy: "adaptive",
-                ..base.clone()
-            },
-        ),
-        (
-            "AMF ordering",
-            PlannerOptions {
-                mumps_pivot_order: 2,
-                ..base.clone()
-            },
-        ),
-        (
-            "SCOTCH ordering",
-            PlannerOptions {
-                mumps_pivot_order: 3,
-                ..base.clone()
-            },
-        ),
-        (
-            "METIS ordering",
-            PlannerOptions {
-                mumps_pivot_order: 5,
-                ..base.clone()
-            },
-        ),
-        (
-            "QAMD ordering",
-            PlannerOptions {
-                mumps_pivot_order: 6,
-                ..base.clone()
-            },
-        ),
-        (
-            "MUMPS scaling on",
-            PlannerOptions {
-                mumps_scaling: true,
-                ..base.clone()
-            },
-        ),
-    ];
-    // The default's μ strategy with every ordering (the default itself is SCOTCH).
-    let adaptive = |order: i32| PlannerOptions {
-        mumps_pivot_order: order,
-        ..PlannerOptions::default()
-    };
-    let variants: Vec<(&str, PlannerOptions)> = variants
-        .into_iter()
-        .chain([
-            ("adaptive + AMD", adaptive(0)),
-            ("adaptive + AMF", adaptive(2)),
-            ("adaptive + PORD", adaptive(4)),
-            ("adaptive + METIS", adaptive(5)),
-            ("adaptive + QAMD", adaptive(6)),
-        ])
-        .collect();
-    for (label, opts) in &variants {
+    let best = PlannerOptions::default();
+    // From Ipopt's defaults to ours, one option at a time, then every ordering with the rest
+    // of ours.
+    let mut steps = vec![(
+        "Ipopt defaults (monotone, auto order, scaling)".to_string(),
+        ipopt_defaults(),
+    )];
+    let mut o = ipopt_defaults();
+    o.mu_strategy = best.mu_strategy;
+    steps.push(("+ mu_strategy adaptive".to_string(), o.clone()));
+    o.mumps_pivot_order = best.mumps_pivot_order;
+    steps.push(("+ SCOTCH ordering".to_string(), o.clone()));
+    o.mumps_scaling = best.mumps_scaling;
+    steps.push(("+ no MUMPS scaling".to_string(), o.clone()));
+    o.bound_mult_init_method = best.bound_mult_init_method;
+    steps.push(("+ bound_mult_init_method mu-based".to_string(), o.clone()));
+    o.min_refinement_steps = best.min_refinement_steps;
+    assert_eq!(o, best, "the steps must end at PlannerOptions::default()");
+    for (order, name) in [
+        (0, "AMD"),
+        (2, "AMF"),
+        (4, "PORD"),
+        (5, "METIS"),
+        (6, "QAMD"),
+    ] {
+        let variant = PlannerOptions {
+            mumps_pivot_order: order,
+            ..best.clone()
+        };
+        steps.push((format!("ours with {name} ordering"), variant));
+    }
+    for (label, opts) in &steps {
         let samples: Vec<Sample> = (0..repeats).map(|_| cold_once(&s, opts)).collect();
         report(label, &samples);
     }
-    let best = PlannerOptions::default();
     let samples: Vec<Sample> = (0..repeats).map(|_| cold_once(&s, &best)).collect();
-    report("planner default (adaptive, SCOTCH)", &samples);
+    report("+ min_refinement_steps 0 = planner default", &samples);
     println!(
         "BENCH name=to_cold median_ms={:.3} p95_ms={:.3} max_ms={:.3} iterations_median={} n={}",
         median(samples.iter().map(|s| s.wall_ms).collect()),
@@ -150,7 +138,11 @@ fn main() {
         samples[0].iterations,
         samples.len()
     );
-    for (label, opts) in [("AMD", &base), ("SCOTCH", &best)] {
+    let amd = PlannerOptions {
+        mumps_pivot_order: 0,
+        ..best.clone()
+    };
+    for (label, opts) in [("AMD", &amd), ("SCOTCH", &best)] {
         println!("re-solve of the same structure, {label}:");
         resolve_savings(&s, opts, repeats);
     }

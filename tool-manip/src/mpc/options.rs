@@ -100,6 +100,8 @@ impl MpcOptions {
 ///   changes with N. Without the analysis reuse a warm step costs 12 ms more.
 /// * `mumps_scaling 0`, `mumps_permuting_scaling 0`: value-independent analysis (the
 ///   condition for the reuse) and less KKT time.
+/// * `min_refinement_steps 0`: a solve is refined only when its residual asks for it; warm
+///   steps then need 4.0 MUMPS solves instead of 7.9, same iterations.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MpcSolverOptions {
     pub tol: f64,
@@ -116,6 +118,8 @@ pub struct MpcSolverOptions {
     pub warm_bound_push: f64,
     /// `warm_start_mult_bound_push`.
     pub warm_mult_bound_push: f64,
+    /// Ipopt's `min_refinement_steps` (Ipopt's default 1).
+    pub min_refinement_steps: i32,
     pub print_level: i32,
     /// Anything else, applied last.
     pub extra: Vec<(String, OptionValue)>,
@@ -132,6 +136,7 @@ impl Default for MpcSolverOptions {
             warm_mu_init: 1e-8,
             warm_bound_push: 1e-6,
             warm_mult_bound_push: 1e-6,
+            min_refinement_steps: 0,
             print_level: 0,
             extra: Vec::new(),
         }
@@ -170,6 +175,11 @@ impl MpcSolverOptions {
             solver,
             "warm_start_mult_bound_push",
             self.warm_mult_bound_push.into(),
+        )?;
+        set(
+            solver,
+            "min_refinement_steps",
+            self.min_refinement_steps.into(),
         )?;
         set(solver, "print_level", self.print_level.into())?;
         for (name, value) in &self.extra {
