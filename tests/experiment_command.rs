@@ -63,4 +63,18 @@ fn figures_with_one_trial_write_both_figures() {
             "{name} has data"
         );
     }
+    // scripts/install-deps and CI install rsvg-convert; without it the figures are SVG only.
+    if std::process::Command::new("rsvg-convert")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("rsvg-convert not installed: PNG copies not checked");
+        return;
+    }
+    for name in ["fig4.png", "fig5.png"] {
+        let png = std::fs::read(scratch.path().join("figs").join(name)).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{name} is a PNG");
+        assert!(png.len() > 10_000, "{name} has content ({} bytes)", png.len());
+    }
 }
