@@ -149,6 +149,8 @@ pub struct SimulateArgs {
     /// Simulated time in seconds (default: the plan's duration).
     #[arg(long, value_name = "SECONDS")]
     pub duration: Option<f64>,
+    #[command(flatten)]
+    pub robust: RobustArgs,
     /// Directory for sim.csv, summary.json, theta_o.svg, theta_s.svg, forces.svg.
     #[arg(long, value_name = "DIR", default_value = "out/sim")]
     pub out: PathBuf,
@@ -161,6 +163,52 @@ pub enum Controller {
     OpenLoop,
     /// Tactile estimator + MPC (9) at N = 160, re-planning every 0.5 s (the paper's closed loop).
     ClosedLoop,
+    /// The closed loop with the robustifications that helped under Disturbance 2 (not in the
+    /// paper; see the README's Table II section); the --mpc-* and --transient-* flags
+    /// change it further.
+    RobustClosedLoop,
+}
+
+/// Closed-loop robustifications (MODEL.md §4 items 4 and 10), not in the paper. With
+/// `simulate` they change the closed-loop controller chosen by --controller; with
+/// `experiment table2` they change the robust-closed-loop column only.
+#[derive(Debug, Args, Default)]
+pub struct RobustArgs {
+    /// MPC re-planning rate in Hz (paper: 2). The knot spacing, the rate bounds per knot and
+    /// the tactile estimator's rate follow it; the horizon keeps --mpc-horizon-knots knots.
+    #[arg(long, value_name = "HZ")]
+    pub mpc_rate_hz: Option<f64>,
+    /// MPC horizon N in knots (default 160).
+    #[arg(long, value_name = "N")]
+    pub mpc_horizon_knots: Option<usize>,
+    /// Friction margin Δμ at B: the MPC plans |f_t| ≤ (μ_B − Δμ) f_n (default 0).
+    #[arg(long, value_name = "DMU")]
+    pub mpc_friction_margin: Option<f64>,
+    /// Grasp moment bound of the MPC's rows, |m_G| ≤ this (N·m; default: the scenario's
+    /// grasp.moment_max_nm, 0 for P0). The offline plan is not changed.
+    #[arg(long, value_name = "NM")]
+    pub mpc_moment_max_nm: Option<f64>,
+    /// Gate MPC updates on a tactile transient: a θ_S change above DEG degrees within
+    /// --transient-window-s holds the last command until θ_S has settled (0 = gate off).
+    #[arg(long, value_name = "DEG")]
+    pub transient_gate_deg: Option<f64>,
+    /// The span over which the θ_S change is measured (s, default 0.2).
+    #[arg(long, value_name = "SECONDS")]
+    pub transient_window_s: Option<f64>,
+    /// How long θ_S must be quiet before the MPC updates again (s, default 0.3).
+    #[arg(long, value_name = "SECONDS")]
+    pub transient_settle_s: Option<f64>,
+    /// After a transient, wait for the next regular MPC period instead of re-planning as soon
+    /// as θ_S has settled.
+    #[arg(long)]
+    pub transient_no_replan: bool,
+    /// After a transient, the first --transient-slow-steps MPC steps move at most this
+    /// fraction of the rate bounds in their first knot (0 < f ≤ 1, default 1).
+    #[arg(long, value_name = "F")]
+    pub transient_slow_scale: Option<f64>,
+    /// How many MPC steps after a transient are slowed (default 0).
+    #[arg(long, value_name = "N")]
+    pub transient_slow_steps: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -198,6 +246,15 @@ pub struct Table2Args {
     /// Worker threads (the plant runs in parallel; Ipopt solves are serialised).
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub workers: usize,
+    /// Controllers (columns), comma-separated: open-loop, closed-loop, robust-closed-loop
+    /// (default: the paper's open-loop,closed-loop).
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
+    pub controllers: Vec<Controller>,
+    /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150 (default: all).
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub cells: Vec<String>,
+    #[command(flatten)]
+    pub robust: RobustArgs,
     /// Directory for table2.json and table2.md.
     #[arg(long, value_name = "DIR", default_value = "out/table2")]
     pub out: PathBuf,

@@ -5,7 +5,8 @@ use std::process::ExitCode;
 use std::sync::Mutex;
 
 use tool_manip::experiments::{
-    calibrate_knock, run_table2, table2_markdown, KnockCalibration, Table2Config,
+    calibrate_knock, run_table2, table2_markdown, ControllerKind, KnockCalibration,
+    Table2Config, Table2Controller, CELL_NAMES,
 };
 use tool_manip::planner::Plan;
 use tool_manip::planner::{self, PlannerOptions};
@@ -25,7 +26,60 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     }
 }
 
+/// The columns of `--controllers`; the robustification flags change the robust column only.
+fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliError> {
+    let kinds: Vec<ControllerKind> = if args.controllers.is_empty() {
+        vec![ControllerKind::OpenLoop, ControllerKind::ClosedLoop]
+    } else {
+        args.controllers.iter().map(|&c| super::robust::kind(c)).collect()
+    };
+    let robust = kinds.contains(&ControllerKind::RobustClosedLoop);
+    if super::robust::any(&args.robust) && !robust {
+        return Err(CliError::InvalidInput(
+            "the --mpc-* and --transient-* flags change the robust-closed-loop column: add it to --controllers".into(),
+        ));
+    }
+    let mut out = Vec::new();
+    for kind in kinds {
+        let mut c = Table2Controller::of(kind);
+        if kind == ControllerKind::RobustClosedLoop {
+            c.closed_loop = c
+                .closed_loop
+                .map(|o| super::robust::apply(o, &args.robust))
+                .transpose()?;
+        }
+        if out.iter().any(|o: &Table2Controller| o.name == c.name) {
+            return Err(CliError::InvalidInput(format!(
+                "--controllers: {} is listed twice",
+                c.name
+            )));
+        }
+        out.push(c);
+    }
+    Ok(out)
+}
+
+/// The rows of `--cells` (default: all five), as indices into `cells`.
+fn table2_cells(args: &Table2Args) -> Result<Vec<usize>, CliError> {
+    if args.cells.is_empty() {
+        return Ok((0..CELL_NAMES.len()).collect());
+    }
+    args.cells
+        .iter()
+        .map(|name| {
+            CELL_NAMES.iter().position(|c| c == name).ok_or_else(|| {
+                CliError::InvalidInput(format!(
+                    "--cells {name}: unknown row (one of {})",
+                    CELL_NAMES.join(", ")
+                ))
+            })
+        })
+        .collect()
+}
+
 fn table2(args: &Table2Args) -> Result<ExitCode, CliError> {
+    let controllers = table2_controllers(args)?;
+    let cells = table2_cells(args)?;
     let scenario = Scenario::p0();
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
     let d2 = match args.d2_knock_n {
@@ -43,8 +97,11 @@ fn table2(args: &Table2Args) -> Result<ExitCode, CliError> {
         base_seed: args.seed,
         d2_knock_n: d2,
         workers: args.workers.max(1),
+        controllers,
+        cells,
     };
-    let bar = Mutex::new(Progress::new(10 * config.trials));
+    let jobs = config.trials * config.cells.len() * config.controllers.len();
+    let bar = Mutex::new(Progress::new(jobs));
     let started = std::time::Instant::now();
     let table = run_table2(&config, &plan, &|done, _total, label| {
         bar.lock()

@@ -6,6 +6,7 @@ mod docs;
 mod experiment;
 mod figures;
 mod plan;
+mod robust;
 mod simulate;
 
 use std::process::ExitCode;

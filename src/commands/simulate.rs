@@ -3,14 +3,12 @@
 use std::fmt::Write;
 use std::process::ExitCode;
 
-use tool_manip::experiments::{run_controller, ControllerKind};
+use tool_manip::experiments::{run_closed_loop, run_controller};
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::plant::randomized;
 use tool_manip::report::{write_sim_files, SimFiles};
 use tool_manip::sensors::FaultConfig;
 use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialResult};
-
-use crate::cli::Controller;
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
@@ -20,13 +18,22 @@ use crate::scenario_input::load_scenario;
 pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     let scenario = load_scenario(&args.scenario)?;
     let config = trial_config(args, &scenario)?;
-    let plan = planner::plan(&scenario, &PlannerOptions::default())?;
-    let kind = match args.controller {
-        Controller::OpenLoop => ControllerKind::OpenLoop,
-        Controller::ClosedLoop => ControllerKind::ClosedLoop,
+    let kind = super::robust::kind(args.controller);
+    let options = match kind.closed_loop_options() {
+        Some(base) => Some(super::robust::apply(base, &args.robust)?),
+        None if super::robust::any(&args.robust) => {
+            return Err(CliError::InvalidInput(
+                "the --mpc-* and --transient-* flags need a closed-loop --controller".into(),
+            ))
+        }
+        None => None,
     };
-    let result = run_controller(&scenario, &plan, &config, kind)
-        .map_err(|e| CliError::Other(e.to_string()))?;
+    let plan = planner::plan(&scenario, &PlannerOptions::default())?;
+    let result = match &options {
+        Some(o) => run_closed_loop(&scenario, &plan, &config, o),
+        None => run_controller(&scenario, &plan, &config, kind),
+    }
+    .map_err(|e| CliError::Other(e.to_string()))?;
     let files = write_sim_files(
         &result,
         &scenario,

@@ -14,6 +14,7 @@ pub use figures::{figure4, figure5, run_figure_trials, FigureTrials};
 pub use interval::wilson_95;
 pub use parallel::parallel_map;
 pub use table2::{
-    cells, run_table2, table2_markdown, Cell, CellResult, Table2, Table2Config, TrialOutcome,
+    cells, run_table2, table2_markdown, Cell, CellResult, Table2, Table2Config, Table2Controller,
+    TrialOutcome, CELL_NAMES,
 };
-pub use trial::{run_controller, ControllerKind};
+pub use trial::{run_closed_loop, run_controller, ControllerKind};

@@ -13,7 +13,8 @@ use crate::simulation::{parse_disturbance, TrialConfig, TrialError, TrialSummary
 use super::calibration::knock_spec;
 use super::interval::wilson_95;
 use super::parallel::parallel_map;
-use super::trial::{run_controller, ControllerKind};
+use super::trial::{run_closed_loop, run_controller, ControllerKind};
+use crate::simulation::ClosedLoopOptions;
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Cell {
@@ -65,6 +66,10 @@ pub struct Table2 {
     pub base_seed: u64,
     /// Disturbance 2 knocks at 40 s and 150 s (N).
     pub d2_knock_n: [f64; 2],
+    /// The columns, in order.
+    pub controllers: Vec<&'static str>,
+    /// Each column's closed-loop options (`null` for the open loop).
+    pub closed_loop_options: Vec<Option<String>>,
     pub results: Vec<CellResult>,
 }
 
@@ -74,11 +79,43 @@ pub struct Table2Config {
     pub base_seed: u64,
     pub d2_knock_n: [f64; 2],
     pub workers: usize,
+    /// The columns, in order (default: open loop, closed loop).
+    pub controllers: Vec<Table2Controller>,
+    /// Indices into [`cells`] of the rows to run (default: all five).
+    pub cells: Vec<usize>,
 }
+
+/// One column of Table II: a name and, for a closed loop, its options.
+#[derive(Clone, Debug)]
+pub struct Table2Controller {
+    pub name: &'static str,
+    /// `None` = the open loop.
+    pub closed_loop: Option<ClosedLoopOptions>,
+}
+
+impl Table2Controller {
+    pub fn of(kind: ControllerKind) -> Self {
+        Self {
+            name: kind.name(),
+            closed_loop: kind.closed_loop_options(),
+        }
+    }
+
+    /// The paper's two columns.
+    pub fn paper() -> Vec<Self> {
+        vec![
+            Self::of(ControllerKind::OpenLoop),
+            Self::of(ControllerKind::ClosedLoop),
+        ]
+    }
+}
+
+/// Row names accepted by `--cells`, in the order of [`cells`].
+pub const CELL_NAMES: [&str; 5] = ["d1-5", "d1-10", "d1-15", "d2-40", "d2-150"];
 
 struct Job {
     cell: usize,
-    kind: ControllerKind,
+    controller: usize,
     seed: u64,
 }
 
@@ -86,7 +123,7 @@ fn trial(
     scenario: &Scenario,
     plan: &Plan,
     cell: &Cell,
-    kind: ControllerKind,
+    controller: &Table2Controller,
     seed: u64,
 ) -> TrialOutcome {
     let outcome = |r: Result<TrialSummary, TrialError>| match r {
@@ -118,7 +155,11 @@ fn trial(
             Err(e) => return outcome(Err(TrialError::Setup(e.to_string()))),
         }
     }
-    outcome(run_controller(scenario, plan, &c, kind).map(|t| t.summary))
+    let result = match &controller.closed_loop {
+        None => run_controller(scenario, plan, &c, ControllerKind::OpenLoop),
+        Some(options) => run_closed_loop(scenario, plan, &c, options),
+    };
+    outcome(result.map(|t| t.summary))
 }
 
 /// Runs every cell × controller × trial on `workers` threads; `progress` is
@@ -128,19 +169,32 @@ pub fn run_table2(
     plan: &Plan,
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Table2 {
-    let cells = cells(config.d2_knock_n);
-    let kinds = [ControllerKind::OpenLoop, ControllerKind::ClosedLoop];
+    let all = cells(config.d2_knock_n);
+    let cells: Vec<Cell> = config
+        .cells
+        .iter()
+        .filter_map(|&i| all.get(i).cloned())
+        .collect();
+    let controllers = &config.controllers;
     let jobs: Vec<Job> = (0..cells.len())
-        .flat_map(|cell| kinds.iter().map(move |&kind| (cell, kind)))
-        .flat_map(|(cell, kind)| {
+        .flat_map(|cell| (0..controllers.len()).map(move |controller| (cell, controller)))
+        .flat_map(|(cell, controller)| {
             (0..config.trials).map(move |k| Job {
                 cell,
-                kind,
+                controller,
                 seed: config.base_seed + k as u64,
             })
         })
         .collect();
-    let run = |job: &Job| trial(&config.scenario, plan, &cells[job.cell], job.kind, job.seed);
+    let run = |job: &Job| {
+        trial(
+            &config.scenario,
+            plan,
+            &cells[job.cell],
+            &controllers[job.controller],
+            job.seed,
+        )
+    };
     let report = |done: usize, total: usize, i: usize| {
         let job = &jobs[i];
         progress(
@@ -149,14 +203,20 @@ pub fn run_table2(
             &format!(
                 "{} {} seed {}",
                 cells[job.cell].label,
-                job.kind.name(),
+                controllers[job.controller].name,
                 job.seed
             ),
         );
     };
     let outcomes = parallel_map(&jobs, config.workers, &run, &report);
-    let results = collect(&cells, &kinds, config.trials, outcomes);
+    let names: Vec<&'static str> = controllers.iter().map(|c| c.name).collect();
+    let results = collect(&cells, &names, config.trials, outcomes);
     Table2 {
+        controllers: names,
+        closed_loop_options: controllers
+            .iter()
+            .map(|c| c.closed_loop.as_ref().map(ClosedLoopOptions::describe))
+            .collect(),
         trials_per_cell: config.trials,
         base_seed: config.base_seed,
         d2_knock_n: config.d2_knock_n,
@@ -166,19 +226,19 @@ pub fn run_table2(
 
 fn collect(
     cells: &[Cell],
-    kinds: &[ControllerKind],
+    names: &[&'static str],
     trials: usize,
     outcomes: Vec<TrialOutcome>,
 ) -> Vec<CellResult> {
     let mut it = outcomes.into_iter();
     let mut results = Vec::new();
     for cell in cells {
-        for kind in kinds {
+        for &name in names {
             let outcomes: Vec<TrialOutcome> = it.by_ref().take(trials).collect();
             let successes = outcomes.iter().filter(|o| o.success).count();
             results.push(CellResult {
                 cell: cell.clone(),
-                controller: kind.name(),
+                controller: name,
                 successes,
                 trials,
                 interval_95: wilson_95(successes, trials),
@@ -189,20 +249,30 @@ fn collect(
     results
 }
 
-/// Table II as Markdown: one row per disturbance, open and closed loop side
-/// by side, k/N with the 95 % interval.
+/// Table II as Markdown: one row per disturbance, the controllers side by
+/// side, k/N with the 95 % interval.
 pub fn table2_markdown(t: &Table2) -> String {
-    let mut out = String::from("| disturbance | open loop | closed loop |\n|---|---|---|\n");
-    for pair in t.results.chunks(2) {
+    let columns = t.controllers.len().max(1);
+    let mut out = String::from("| disturbance |");
+    for name in &t.controllers {
+        out.push_str(&format!(" {} |", name.replace('-', " ")));
+    }
+    out.push_str("\n|---|");
+    out.push_str(&"---|".repeat(t.controllers.len()));
+    out.push('\n');
+    for row in t.results.chunks(columns) {
         let cell = |r: &CellResult| {
             format!(
                 "{}/{} [{:.2}, {:.2}]",
                 r.successes, r.trials, r.interval_95.0, r.interval_95.1
             )
         };
-        let label = format!("{}: {}", pair[0].cell.group, pair[0].cell.label);
-        let closed = pair.get(1).map_or(String::new(), cell);
-        out.push_str(&format!("| {label} | {} | {closed} |\n", cell(&pair[0])));
+        let label = format!("{}: {}", row[0].cell.group, row[0].cell.label);
+        out.push_str(&format!("| {label} |"));
+        for r in row {
+            out.push_str(&format!(" {} |", cell(r)));
+        }
+        out.push('\n');
     }
     out.push_str(&format!(
         "\n{} seeded, parameter-randomised trials per cell (seeds {}..{}); success = no failure flag and |θ_O(T) − θ_O,g| < 5°; [a, b] = Wilson 95 % interval. Disturbance 2 = knock on the tool for 0.5 s, 5 cm behind the tip: {:.2} N at 40 s, {:.2} N at 150 s (calibrated: the smallest knock whose nominal open-loop run slips the grasp by more than 2°).\n",
@@ -212,5 +282,10 @@ pub fn table2_markdown(t: &Table2) -> String {
         t.d2_knock_n[0],
         t.d2_knock_n[1]
     ));
+    for (name, options) in t.controllers.iter().zip(&t.closed_loop_options) {
+        if let Some(o) = options {
+            out.push_str(&format!("\n{name}: {o}.\n"));
+        }
+    }
     out
 }

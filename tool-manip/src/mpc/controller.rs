@@ -183,6 +183,12 @@ impl MpcController {
         self.trajectory = None;
     }
 
+    /// Scales the first-step rate bounds θ_t ± Δ of the following steps by `scale` ∈ (0, 1]
+    /// (1 = the MPC's bounds); see [`MpcNlp::set_first_rate_scale`].
+    pub fn set_first_rate_scale(&mut self, scale: f64) -> Result<(), MpcError> {
+        self.nlp.set_first_rate_scale(scale)
+    }
+
     /// Changes the per-step wall-clock budget.
     pub fn set_deadline(&mut self, deadline: Duration) {
         self.options.deadline = deadline;

@@ -109,6 +109,8 @@ pub struct MpcNlp {
     rate_rad: [f64; 2],
     kappa_rad: f64,
     moment_max_nm: f64,
+    /// Scale of Δ in the first (elastic) rate rows; 1 = the MPC's rate bounds.
+    first_rate_scale: f64,
     x_l: Vec<f64>,
     x_u: Vec<f64>,
     g_l: Vec<f64>,
@@ -133,7 +135,17 @@ impl MpcNlp {
         let layout = MpcLayout {
             knots: options.horizon_knots,
         };
-        let nominal = scenario.model_params();
+        let mut nominal = scenario.model_params();
+        if options.friction_margin >= nominal.tool_mu {
+            return Err(MpcError::invalid(
+                "friction_margin",
+                format!(
+                    "{} must be below the tool's μ_B = {}",
+                    options.friction_margin, nominal.tool_mu
+                ),
+            ));
+        }
+        nominal.tool_mu -= options.friction_margin;
         let model = KnotModel::new(&nominal);
         let hess_index = |i, j| {
             model
@@ -162,7 +174,10 @@ impl MpcNlp {
             },
             rate_rad: mpc_rate_bounds_rad(scenario, options),
             kappa_rad: scenario.bounds.kappa_rad,
-            moment_max_nm: scenario.grasp.moment_max_nm,
+            moment_max_nm: options
+                .moment_max_nm
+                .unwrap_or(scenario.grasp.moment_max_nm),
+            first_rate_scale: 1.0,
             x_l,
             x_u,
             g_l: vec![0.0; layout.num_rows()],
@@ -231,6 +246,25 @@ impl MpcNlp {
         self.reference_theta_o_rad
             .copy_from_slice(&p.reference_theta_o_rad);
         Ok(())
+    }
+
+    /// Scales the bounds θ_t ± Δ of the first (elastic) rate rows by `scale` ∈ (0, 1] from
+    /// the next [`Self::set_parameters`] on: a slower first move (e.g. after a tactile
+    /// transient). The later intervals keep Δ.
+    pub fn set_first_rate_scale(&mut self, scale: f64) -> Result<(), MpcError> {
+        if !(scale.is_finite() && scale > 0.0 && scale <= 1.0) {
+            return Err(MpcError::invalid(
+                "first_rate_scale",
+                format!("{scale} must be in (0, 1]"),
+            ));
+        }
+        self.first_rate_scale = scale;
+        Ok(())
+    }
+
+    /// m_G,max of the E6 rows.
+    pub fn moment_max_nm(&self) -> f64 {
+        self.moment_max_nm
     }
 
     /// Replaces the starting point of the next cold solve.
@@ -312,8 +346,13 @@ impl MpcNlp {
         }
         for interval in 0..self.layout.knots {
             // Only the first interval starts at the measurement; the others are differences.
-            let centres = if interval == 0 { initial_rad } else { [0.0; 2] };
+            let (centres, scale) = if interval == 0 {
+                (initial_rad, self.first_rate_scale)
+            } else {
+                ([0.0; 2], 1.0)
+            };
             for (which, (centre, rate)) in centres.iter().zip(self.rate_rad).enumerate() {
+                let rate = rate * scale;
                 let row = self.layout.rate_row(interval, which);
                 self.g_l[row] = centre - rate;
                 self.g_u[row] = centre + rate;

@@ -29,6 +29,13 @@ pub struct MpcOptions {
     pub deadline: Duration,
     /// Warm-start every step after the first from the previous solution shifted.
     pub warm_start: bool,
+    /// Δμ ≥ 0: friction margin at B. The MPC's rows I3/I4 use μ_B − Δμ instead of μ_B,
+    /// |f_t| ≤ (μ_B − Δμ) f_n (MODEL.md §4 item 4). 0 = the paper's MPC. Must be < μ_B.
+    pub friction_margin: f64,
+    /// m_G,max of the MPC's E6 rows (§2.13), overriding the scenario's
+    /// `grasp.moment_max_nm` for the MPC only (the offline plan keeps the scenario's);
+    /// `None` = the scenario's value (0 for P0, the paper's zero-moment grasp).
+    pub moment_max_nm: Option<f64>,
     pub solver: MpcSolverOptions,
 }
 
@@ -43,6 +50,8 @@ impl Default for MpcOptions {
             rate_factor: 2.0,
             deadline: Duration::from_millis(400),
             warm_start: true,
+            friction_margin: 0.0,
+            moment_max_nm: None,
             solver: MpcSolverOptions::default(),
         }
     }
@@ -69,6 +78,20 @@ impl MpcOptions {
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
                 return Err(MpcError::invalid(field, format!("{value} must be > 0")));
+            }
+        }
+        if !(self.friction_margin.is_finite() && self.friction_margin >= 0.0) {
+            return Err(MpcError::invalid(
+                "friction_margin",
+                format!("{} must be finite and ≥ 0", self.friction_margin),
+            ));
+        }
+        if let Some(m) = self.moment_max_nm {
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(MpcError::invalid(
+                    "moment_max_nm",
+                    format!("{m} must be finite and ≥ 0"),
+                ));
             }
         }
         if self.horizon_knots < 2 {

@@ -2,6 +2,11 @@
 //! estimate, the encoders and the GelSlim reading form the measured state,
 //! the MPC re-plans from it, and its first knot is commanded until the next
 //! period. Before the first estimate exists the plan's own command is used.
+//!
+//! [`ClosedLoopOptions`] adds robustifications that are not in the paper (MODEL.md §4 items
+//! 4 and 10), all off by default: the MPC's friction margin at B and grasp-moment bound
+//! ([`MpcOptions::friction_margin`], [`MpcOptions::moment_max_nm`]), its rate
+//! ([`MpcOptions::period_s`]), and a tactile-transient gate ([`TransientGate`]).
 
 use std::collections::VecDeque;
 
@@ -10,11 +15,156 @@ use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
 use super::controller::{Controller, Sensed, SolveRecord};
+use super::runner::ESTIMATOR_PERIOD_S;
 use super::open_loop::OpenLoopController;
 use super::reference::Reference;
 
+/// Gating of MPC updates on a tactile transient: while the GelSlim's θ_S changes fast
+/// (an in-grasp slip in progress, e.g. during a knock) the controller keeps its last
+/// command instead of re-planning from a state that is still moving and that the
+/// estimator mis-reads; once θ_S has settled it re-plans at once (event-triggered) and
+/// moves slowly for a few steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransientGate {
+    /// A change of θ_S (median of the last 0.1 s against the median 0.1 s ending
+    /// `window_s` earlier) above this is a transient (rad).
+    pub threshold_rad: f64,
+    /// The span over which the change is measured (s).
+    pub window_s: f64,
+    /// No MPC update until θ_S has been quiet for this long (s).
+    pub settle_s: f64,
+    /// Re-plan as soon as the transient has settled instead of at the next period.
+    pub replan_on_settle: bool,
+    /// The first `slow_steps` MPC steps after a transient scale the first-step rate bounds
+    /// θ_t ± Δ by this ∈ (0, 1].
+    pub slow_rate_scale: f64,
+    pub slow_steps: usize,
+}
+
+impl Default for TransientGate {
+    fn default() -> Self {
+        Self {
+            threshold_rad: 0.75f64.to_radians(),
+            window_s: 0.2,
+            settle_s: 0.3,
+            replan_on_settle: true,
+            slow_rate_scale: 1.0,
+            slow_steps: 0,
+        }
+    }
+}
+
+impl TransientGate {
+    /// Range checks; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        let bad = |field: &str, why: String| Err(format!("invalid transient gate {field}: {why}"));
+        if !(self.threshold_rad.is_finite() && self.threshold_rad > 0.0) {
+            return bad("threshold_rad", format!("{} must be > 0", self.threshold_rad));
+        }
+        if !(self.window_s.is_finite() && self.window_s >= 0.1) {
+            return bad("window_s", format!("{} must be ≥ 0.1 s", self.window_s));
+        }
+        if !(self.settle_s.is_finite() && self.settle_s >= 0.0) {
+            return bad("settle_s", format!("{} must be ≥ 0", self.settle_s));
+        }
+        let r = self.slow_rate_scale;
+        if !(r.is_finite() && r > 0.0 && r <= 1.0) {
+            return bad("slow_rate_scale", format!("{r} must be in (0, 1]"));
+        }
+        Ok(())
+    }
+}
+
+/// Settings of the closed loop. The default is the paper's controller: the MPC's defaults
+/// (2 Hz, no margins) and no gate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosedLoopOptions {
+    pub mpc: MpcOptions,
+    pub transient_gate: Option<TransientGate>,
+    /// Period of the tactile estimator in the trial (s); the paper's (and the default) is
+    /// the 2 Hz MPC rate. A faster MPC wants estimates as often as it re-plans.
+    pub estimator_period_s: f64,
+}
+
+impl Default for ClosedLoopOptions {
+    fn default() -> Self {
+        Self {
+            mpc: MpcOptions::default(),
+            transient_gate: None,
+            estimator_period_s: ESTIMATOR_PERIOD_S,
+        }
+    }
+}
+
+impl ClosedLoopOptions {
+    /// The robust variant (`--controller robust-closed-loop`): PROVISIONAL.
+    pub fn robust() -> Self {
+        Self {
+            transient_gate: Some(TransientGate::default()),
+            ..Self::default()
+        }
+    }
+
+    /// A one-line description of what differs from the paper's closed loop.
+    pub fn describe(&self) -> String {
+        let m = &self.mpc;
+        let mut parts = vec![format!(
+            "MPC every {:.2} s, N = {} ({:.0} s lookahead)",
+            m.period_s,
+            m.horizon_knots,
+            m.period_s * m.horizon_knots as f64
+        )];
+        if m.friction_margin > 0.0 {
+            parts.push(format!("friction margin Δμ = {}", m.friction_margin));
+        }
+        if let Some(b) = m.moment_max_nm {
+            parts.push(format!("MPC grasp moment bound {b} N·m"));
+        }
+        if let Some(g) = &self.transient_gate {
+            parts.push(format!(
+                "transient gate {:.2}° / {:.2} s, settle {:.2} s{}{}",
+                g.threshold_rad.to_degrees(),
+                g.window_s,
+                g.settle_s,
+                if g.replan_on_settle { ", re-plan on settle" } else { "" },
+                if g.slow_steps > 0 {
+                    format!(", then {} steps at {}× rate", g.slow_steps, g.slow_rate_scale)
+                } else {
+                    String::new()
+                }
+            ));
+        }
+        parts.push(format!("estimator every {:.2} s", self.estimator_period_s));
+        parts.join("; ")
+    }
+
+    /// Range checks of every part; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        self.mpc.validate().map_err(|e| e.to_string())?;
+        if let Some(g) = &self.transient_gate {
+            g.validate()?;
+        }
+        let p = self.estimator_period_s;
+        if !(p.is_finite() && p >= 0.05) {
+            return Err(format!(
+                "invalid closed-loop option estimator_period_s: {p} must be ≥ 0.05 s (the plant step)"
+            ));
+        }
+        Ok(())
+    }
+}
+
 pub struct ClosedLoopController {
     mpc: MpcController,
+    gate: Option<TransientGate>,
+    /// Time of the last step at which θ_S was changing fast.
+    last_transient_s: Option<f64>,
+    /// A transient has been seen and no MPC update has followed it yet.
+    replan_pending: bool,
+    /// MPC steps still to run with the slowed first move.
+    slow_left: usize,
+    /// Readings kept for the transient gate (longer than one period).
+    history_s: f64,
     start: OpenLoopController,
     period_s: f64,
     next_solve_s: f64,
@@ -33,11 +183,37 @@ impl ClosedLoopController {
         start_gripper_pose: [f64; 3],
         options: MpcOptions,
     ) -> Result<Self, String> {
-        let period_s = options.period_s;
-        let mpc =
-            MpcController::new(scenario, reference.clone(), options).map_err(|e| e.to_string())?;
+        Self::with_options(
+            scenario,
+            reference,
+            start_gripper_pose,
+            ClosedLoopOptions {
+                mpc: options,
+                ..ClosedLoopOptions::default()
+            },
+        )
+    }
+
+    /// The closed loop with robustification options (validated; the error names the field).
+    pub fn with_options(
+        scenario: &Scenario,
+        reference: Reference,
+        start_gripper_pose: [f64; 3],
+        options: ClosedLoopOptions,
+    ) -> Result<Self, String> {
+        options.validate()?;
+        let period_s = options.mpc.period_s;
+        let gate = options.transient_gate;
+        let history_s = gate.map_or(period_s, |g| period_s.max(g.window_s + 0.15));
+        let mpc = MpcController::new(scenario, reference.clone(), options.mpc)
+            .map_err(|e| e.to_string())?;
         Ok(Self {
             mpc,
+            gate,
+            last_transient_s: None,
+            replan_pending: false,
+            slow_left: 0,
+            history_s,
             start: OpenLoopController::new(scenario, reference, start_gripper_pose),
             period_s,
             next_solve_s: period_s,
@@ -64,24 +240,81 @@ impl ClosedLoopController {
         while self
             .tactile
             .front()
-            .is_some_and(|&(time, _)| time < t.time_s - self.period_s)
+            .is_some_and(|&(time, _)| time < t.time_s - self.history_s)
         {
             self.tactile.pop_front();
         }
     }
 
+    /// Median θ_S of the readings of the last MPC period.
     fn theta_s_median_rad(&self) -> f64 {
-        let mut v: Vec<f64> = self.tactile.iter().map(|&(_, x)| x).collect();
+        let now = self.tactile.back().map_or(0.0, |&(t, _)| t);
+        self.median_between(now - self.period_s, now).unwrap_or(0.0)
+    }
+
+    /// Median of the readings captured in (from, to].
+    fn median_between(&self, from_s: f64, to_s: f64) -> Option<f64> {
+        let mut v: Vec<f64> = self
+            .tactile
+            .iter()
+            .filter(|&&(t, _)| t > from_s - 1e-9 && t <= to_s + 1e-9)
+            .map(|&(_, x)| x)
+            .collect();
         if v.is_empty() {
-            return 0.0;
+            return None;
         }
         v.sort_by(f64::total_cmp);
         let mid = v.len() / 2;
-        if v.len() % 2 == 1 {
+        Some(if v.len() % 2 == 1 {
             v[mid]
         } else {
             0.5 * (v[mid - 1] + v[mid])
+        })
+    }
+
+    /// Updates the transient state at `time_s`; true while MPC updates are gated.
+    fn gated(&mut self, time_s: f64) -> bool {
+        let Some(g) = self.gate else {
+            return false;
+        };
+        let Some(&(now, _)) = self.tactile.back() else {
+            return false;
+        };
+        let recent = self.median_between(now - 0.1, now);
+        let earlier = self.median_between(now - g.window_s - 0.1, now - g.window_s);
+        if let (Some(a), Some(b)) = (recent, earlier) {
+            if (a - b).abs() > g.threshold_rad {
+                self.last_transient_s = Some(time_s);
+                self.replan_pending = true;
+            }
         }
+        self.last_transient_s
+            .is_some_and(|t| time_s < t + g.settle_s - 1e-9)
+    }
+
+    /// Whether an MPC update is due at `time_s`: the period, or the end of a transient.
+    fn due(&mut self, time_s: f64) -> bool {
+        let scheduled = time_s + 1e-9 >= self.next_solve_s;
+        if scheduled {
+            self.next_solve_s += self.period_s;
+            while self.next_solve_s <= time_s + 1e-9 {
+                self.next_solve_s += self.period_s;
+            }
+        }
+        if self.gated(time_s) {
+            return false;
+        }
+        let settle_replan = self.replan_pending && self.gate.is_some_and(|g| g.replan_on_settle);
+        if self.replan_pending && (scheduled || settle_replan) {
+            self.replan_pending = false;
+            self.slow_left = self.gate.map_or(0, |g| g.slow_steps);
+            if settle_replan {
+                // The next regular update is one period after this one.
+                self.next_solve_s = time_s + self.period_s;
+            }
+            return true;
+        }
+        scheduled
     }
 
     fn measurement(&mut self, sensed: &Sensed<'_>) -> Option<MpcMeasurement> {
@@ -111,9 +344,19 @@ fn status_text(status: &MpcStatus) -> String {
 impl Controller for ClosedLoopController {
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand {
         self.record_tactile(sensed);
-        if time_s + 1e-9 >= self.next_solve_s {
-            self.next_solve_s += self.period_s;
+        if self.due(time_s) {
             if let Some(m) = self.measurement(sensed) {
+                let scale = match self.gate {
+                    Some(g) if self.slow_left > 0 => {
+                        self.slow_left -= 1;
+                        g.slow_rate_scale
+                    }
+                    _ => 1.0,
+                };
+                if self.gate.is_some() {
+                    // Validated in (0, 1]: the setter cannot fail.
+                    let _ = self.mpc.set_first_rate_scale(scale);
+                }
                 let step = self.mpc.step(time_s, m);
                 self.last = Some(SolveRecord {
                     iterations: step.iterations,

@@ -8,7 +8,7 @@ mod open_loop;
 mod reference;
 mod runner;
 
-pub use closed_loop::ClosedLoopController;
+pub use closed_loop::{ClosedLoopController, ClosedLoopOptions, TransientGate};
 pub use controller::{Controller, Sensed, SolveRecord};
 pub use disturbance::{parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse};
 pub use open_loop::{knot_gripper_pose, OpenLoopController};

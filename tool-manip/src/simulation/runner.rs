@@ -42,6 +42,8 @@ pub struct TrialConfig {
     /// Keep simulating this long after the first failure (to show what the
     /// estimator does then), then stop.
     pub post_failure_s: f64,
+    /// Period of the tactile estimator's updates (default [`ESTIMATOR_PERIOD_S`]).
+    pub estimator_period_s: f64,
 }
 
 impl TrialConfig {
@@ -63,6 +65,7 @@ impl TrialConfig {
             seed: 0,
             duration_s: None,
             post_failure_s: 5.0,
+            estimator_period_s: ESTIMATOR_PERIOD_S,
         }
     }
 
@@ -168,6 +171,7 @@ struct Perception {
     last_encoder: Option<EncoderSample>,
     last_tactile: Option<TactileSample>,
     next_update_s: f64,
+    period_s: f64,
     errors: Vec<f64>,
 }
 
@@ -183,6 +187,7 @@ impl Perception {
             last_encoder: None,
             last_tactile: None,
             next_update_s: 0.0,
+            period_s: c.estimator_period_s,
             errors: Vec::new(),
         })
     }
@@ -207,7 +212,7 @@ impl Perception {
     /// Runs the estimator when its period is due; returns the newest estimate.
     fn update(&mut self, time_s: f64, true_theta_o: f64, failed: bool) -> Option<&Estimate> {
         if time_s + 1e-9 >= self.next_update_s {
-            self.next_update_s += ESTIMATOR_PERIOD_S;
+            self.next_update_s += self.period_s;
             if let Some(e) = self.last_encoder {
                 let m = Measurement {
                     time_s,
@@ -254,6 +259,12 @@ pub fn run_trial<'a>(
     let theta_s0 = c.initial_slip_rad();
     let start = initial_state(&c.plant_scenario, plan.knots[0][TH_G], theta_s0);
     let start_gripper: [f64; 3] = std::array::from_fn(|i| start.q[GRIPPER + i]);
+    if !(c.estimator_period_s.is_finite() && c.estimator_period_s > 0.0) {
+        return Err(setup(format!(
+            "estimator_period_s = {} must be > 0",
+            c.estimator_period_s
+        )));
+    }
     let mut plant = Plant::new(&c.plant_scenario, &c.plant, start).map_err(setup)?;
     let mut controller = make(nominal, reference.clone(), start_gripper)?;
     let mut perception = Perception::new(c, nominal)?;

@@ -1,0 +1,109 @@
+//! The closed-loop robustification flags (`RobustArgs`) as [`ClosedLoopOptions`].
+
+use tool_manip::experiments::ControllerKind;
+use tool_manip::simulation::{ClosedLoopOptions, TransientGate};
+
+use crate::cli::{Controller, RobustArgs};
+use crate::error::CliError;
+
+pub fn kind(c: Controller) -> ControllerKind {
+    match c {
+        Controller::OpenLoop => ControllerKind::OpenLoop,
+        Controller::ClosedLoop => ControllerKind::ClosedLoop,
+        Controller::RobustClosedLoop => ControllerKind::RobustClosedLoop,
+    }
+}
+
+/// Whether any robustification flag was given.
+pub fn any(a: &RobustArgs) -> bool {
+    a.mpc_rate_hz.is_some()
+        || a.mpc_horizon_knots.is_some()
+        || a.mpc_friction_margin.is_some()
+        || a.mpc_moment_max_nm.is_some()
+        || a.transient_gate_deg.is_some()
+        || a.transient_window_s.is_some()
+        || a.transient_settle_s.is_some()
+        || a.transient_no_replan
+        || a.transient_slow_scale.is_some()
+        || a.transient_slow_steps.is_some()
+}
+
+fn invalid(flag: &str, value: impl std::fmt::Display, why: &str) -> CliError {
+    CliError::InvalidInput(format!("{flag} {value}: {why}"))
+}
+
+/// `base` changed by the flags; every value is range-checked and a bad one names its flag.
+pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOptions, CliError> {
+    let mut o = base;
+    if let Some(hz) = a.mpc_rate_hz {
+        if !(hz.is_finite() && hz > 0.0 && hz <= 20.0) {
+            return Err(invalid(
+                "--mpc-rate-hz",
+                hz,
+                "must be in (0, 20] (the plant steps at 20 Hz)",
+            ));
+        }
+        let period = 1.0 / hz;
+        o.mpc.period_s = period;
+        o.estimator_period_s = period;
+        // The budget of one solve stays below the period.
+        o.mpc.deadline = o.mpc.deadline.min(std::time::Duration::from_secs_f64(0.8 * period));
+    }
+    if let Some(n) = a.mpc_horizon_knots {
+        if n < 2 {
+            return Err(invalid("--mpc-horizon-knots", n, "needs at least 2 knots"));
+        }
+        o.mpc.horizon_knots = n;
+    }
+    if let Some(dmu) = a.mpc_friction_margin {
+        if !(dmu.is_finite() && dmu >= 0.0) {
+            return Err(invalid("--mpc-friction-margin", dmu, "must be finite and ≥ 0"));
+        }
+        o.mpc.friction_margin = dmu;
+    }
+    if let Some(m) = a.mpc_moment_max_nm {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(invalid("--mpc-moment-max-nm", m, "must be finite and ≥ 0"));
+        }
+        o.mpc.moment_max_nm = Some(m);
+    }
+    if let Some(deg) = a.transient_gate_deg {
+        if !(deg.is_finite() && deg >= 0.0) {
+            return Err(invalid("--transient-gate-deg", deg, "must be finite and ≥ 0"));
+        }
+        o.transient_gate = (deg > 0.0).then(|| TransientGate {
+            threshold_rad: deg.to_radians(),
+            ..o.transient_gate.unwrap_or_default()
+        });
+    }
+    let gate_flags = [
+        ("--transient-window-s", a.transient_window_s.is_some()),
+        ("--transient-settle-s", a.transient_settle_s.is_some()),
+        ("--transient-no-replan", a.transient_no_replan),
+        ("--transient-slow-scale", a.transient_slow_scale.is_some()),
+        ("--transient-slow-steps", a.transient_slow_steps.is_some()),
+    ];
+    if let Some(g) = o.transient_gate.as_mut() {
+        if let Some(w) = a.transient_window_s {
+            g.window_s = w;
+        }
+        if let Some(s) = a.transient_settle_s {
+            g.settle_s = s;
+        }
+        if a.transient_no_replan {
+            g.replan_on_settle = false;
+        }
+        if let Some(f) = a.transient_slow_scale {
+            g.slow_rate_scale = f;
+        }
+        if let Some(n) = a.transient_slow_steps {
+            g.slow_steps = n;
+        }
+    } else if let Some((flag, _)) = gate_flags.iter().find(|(_, given)| *given) {
+        return Err(CliError::InvalidInput(format!(
+            "{flag} needs the transient gate (--transient-gate-deg > 0 or --controller robust-closed-loop)"
+        )));
+    }
+    o.validate().map_err(CliError::InvalidInput)?;
+    Ok(o)
+}
