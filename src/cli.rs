@@ -149,6 +149,11 @@ pub struct SimulateArgs {
     /// Simulated time in seconds (default: the plan's duration).
     #[arg(long, value_name = "SECONDS")]
     pub duration: Option<f64>,
+    /// Wall-clock budget of each MPC solve in ms (default 400, 0.8 of the paper's 0.5 s
+    /// period). A late solve falls back to the previous solution, so on a loaded machine the
+    /// outcome depends on the load; a large budget makes runs load-independent.
+    #[arg(long, value_name = "MS")]
+    pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
     /// Directory for sim.csv, summary.json, theta_o.svg, theta_s.svg, forces.svg.
@@ -174,10 +179,14 @@ pub enum Controller {
 /// `experiment table2` they change the robust-closed-loop column only.
 #[derive(Debug, Args, Default)]
 pub struct RobustArgs {
-    /// MPC re-planning rate in Hz (paper: 2). The knot spacing, the rate bounds per knot and
-    /// the tactile estimator's rate follow it; the horizon keeps --mpc-horizon-knots knots.
+    /// MPC re-planning rate in Hz (paper: 2). The knot spacing and the rate bounds per knot
+    /// follow it; the horizon keeps --mpc-horizon-knots knots; each solve's budget is 0.8 of
+    /// the period (the first, cold solve gets 0.4 s).
     #[arg(long, value_name = "HZ")]
     pub mpc_rate_hz: Option<f64>,
+    /// Tactile estimator rate in Hz (paper and default: 2).
+    #[arg(long, value_name = "HZ")]
+    pub estimator_rate_hz: Option<f64>,
     /// MPC horizon N in knots (default 160).
     #[arg(long, value_name = "N")]
     pub mpc_horizon_knots: Option<usize>,
@@ -209,6 +218,10 @@ pub struct RobustArgs {
     /// How many MPC steps after a transient are slowed (default 0).
     #[arg(long, value_name = "N")]
     pub transient_slow_steps: Option<usize>,
+    /// While gated, press the held gripper pose this many millimetres along the tool axis
+    /// towards the tip (0 ≤ mm ≤ 20, default 0 = just hold).
+    #[arg(long, value_name = "MM")]
+    pub transient_press_mm: Option<f64>,
 }
 
 #[derive(Debug, Args)]
@@ -253,6 +266,11 @@ pub struct Table2Args {
     /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150 (default: all).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub cells: Vec<String>,
+    /// Wall-clock budget of each MPC solve in ms (default 400, 0.8 of the paper's 0.5 s
+    /// period). A late solve falls back to the previous solution, so on a loaded machine the
+    /// outcome depends on the load; a large budget makes runs load-independent.
+    #[arg(long, value_name = "MS")]
+    pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
     /// Directory for table2.json and table2.md.

@@ -64,3 +64,68 @@ fn figures_with_one_trial_write_both_figures() {
         );
     }
 }
+
+#[test]
+fn table2_robustification_flags_are_checked_before_running() {
+    let scratch = Scratch::new("table2-bad");
+    for (args, needle) in [
+        (vec!["--cells", "d3-7"], "--cells"),
+        (vec!["--controllers", "closed-loop,closed-loop"], "twice"),
+        // The flags change the robust column only: without it they are refused.
+        (vec!["--mpc-moment-max-nm", "0.02"], "robust-closed-loop"),
+        (
+            vec!["--controllers", "robust-closed-loop", "--mpc-moment-max-nm", "-1"],
+            "--mpc-moment-max-nm",
+        ),
+        (
+            vec!["--controllers", "robust-closed-loop", "--mpc-friction-margin", "0.5"],
+            "friction_margin",
+        ),
+        (
+            vec!["--controllers", "robust-closed-loop", "--mpc-rate-hz", "0"],
+            "--mpc-rate-hz",
+        ),
+        (
+            vec!["--controllers", "robust-closed-loop", "--transient-press-mm", "50"],
+            "--transient-press-mm",
+        ),
+        (vec!["--mpc-deadline-ms", "0"], "--mpc-deadline-ms"),
+    ] {
+        let mut all = vec!["experiment", "table2", "--trials", "1"];
+        all.extend(args.iter().copied());
+        let out = run_in(scratch.path(), &all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+    }
+}
+
+#[test]
+fn table2_runs_a_chosen_row_with_the_robust_column() {
+    let scratch = Scratch::new("table2-robust");
+    let out = run_in(
+        scratch.path(),
+        &[
+            "experiment",
+            "table2",
+            "--trials",
+            "1",
+            "--cells",
+            "d1-10",
+            "--controllers",
+            "closed-loop,robust-closed-loop",
+            "--out",
+            "t2",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let dir = scratch.path().join("t2");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("table2.json")).unwrap()).unwrap();
+    let results = json["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2, "one row × two columns");
+    assert_eq!(results[0]["controller"], "closed-loop");
+    assert_eq!(results[1]["controller"], "robust-closed-loop");
+    assert!(json["closed_loop_options"][1].as_str().unwrap().contains("MPC"));
+    let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
+    assert!(md.contains("| disturbance | closed loop | robust closed loop |"), "{md}");
+}

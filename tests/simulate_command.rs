@@ -74,3 +74,33 @@ fn bad_disturbance_is_invalid_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("dropout"), "{}", stderr(&out));
 }
+
+#[test]
+fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
+    let scratch = Scratch::new("simulate-robust-bad");
+    for (args, needle) in [
+        (vec!["--mpc-friction-margin", "0.1"], "closed-loop"),
+        (
+            vec!["--controller", "closed-loop", "--mpc-friction-margin", "-0.1"],
+            "--mpc-friction-margin",
+        ),
+        (
+            vec!["--controller", "closed-loop", "--transient-settle-s", "1"],
+            "--transient-settle-s",
+        ),
+        (
+            vec!["--controller", "robust-closed-loop", "--transient-slow-scale", "2"],
+            "slow_rate_scale",
+        ),
+        (
+            vec!["--controller", "closed-loop", "--estimator-rate-hz", "100"],
+            "--estimator-rate-hz",
+        ),
+    ] {
+        let mut all = vec!["simulate", "--duration", "1"];
+        all.extend(args.iter().copied());
+        let out = run_in(scratch.path(), &all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+    }
+}

@@ -48,6 +48,10 @@ fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliErr
                 .map(|o| super::robust::apply(o, &args.robust))
                 .transpose()?;
         }
+        c.closed_loop = c
+            .closed_loop
+            .map(|o| super::robust::with_deadline(o, args.mpc_deadline_ms))
+            .transpose()?;
         if out.iter().any(|o: &Table2Controller| o.name == c.name) {
             return Err(CliError::InvalidInput(format!(
                 "--controllers: {} is listed twice",
@@ -81,6 +85,9 @@ fn table2(args: &Table2Args) -> Result<ExitCode, CliError> {
     let controllers = table2_controllers(args)?;
     let cells = table2_cells(args)?;
     let scenario = Scenario::p0();
+    for o in controllers.iter().filter_map(|c| c.closed_loop.as_ref()) {
+        super::robust::check_scenario(o, &scenario)?;
+    }
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
     let d2 = match args.d2_knock_n {
         Some(f) if f.is_finite() => [f, f],

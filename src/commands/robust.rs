@@ -17,6 +17,7 @@ pub fn kind(c: Controller) -> ControllerKind {
 /// Whether any robustification flag was given.
 pub fn any(a: &RobustArgs) -> bool {
     a.mpc_rate_hz.is_some()
+        || a.estimator_rate_hz.is_some()
         || a.mpc_horizon_knots.is_some()
         || a.mpc_friction_margin.is_some()
         || a.mpc_moment_max_nm.is_some()
@@ -26,10 +27,25 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.transient_no_replan
         || a.transient_slow_scale.is_some()
         || a.transient_slow_steps.is_some()
+        || a.transient_press_mm.is_some()
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Display, why: &str) -> CliError {
     CliError::InvalidInput(format!("{flag} {value}: {why}"))
+}
+
+/// `o` with the per-solve budget of `--mpc-deadline-ms` (applied after the rate flags).
+pub fn with_deadline(
+    mut o: ClosedLoopOptions,
+    deadline_ms: Option<u64>,
+) -> Result<ClosedLoopOptions, CliError> {
+    if let Some(ms) = deadline_ms {
+        if ms == 0 {
+            return Err(invalid("--mpc-deadline-ms", ms, "must be ≥ 1"));
+        }
+        o.mpc.deadline = std::time::Duration::from_millis(ms);
+    }
+    Ok(o)
 }
 
 /// `base` changed by the flags; every value is range-checked and a bad one names its flag.
@@ -45,9 +61,18 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         }
         let period = 1.0 / hz;
         o.mpc.period_s = period;
-        o.estimator_period_s = period;
         // The budget of one solve stays below the period.
         o.mpc.deadline = o.mpc.deadline.min(std::time::Duration::from_secs_f64(0.8 * period));
+    }
+    if let Some(hz) = a.estimator_rate_hz {
+        if !(hz.is_finite() && hz > 0.0 && hz <= 20.0) {
+            return Err(invalid(
+                "--estimator-rate-hz",
+                hz,
+                "must be in (0, 20] (the plant steps at 20 Hz)",
+            ));
+        }
+        o.estimator_period_s = 1.0 / hz;
     }
     if let Some(n) = a.mpc_horizon_knots {
         if n < 2 {
@@ -82,6 +107,7 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         ("--transient-no-replan", a.transient_no_replan),
         ("--transient-slow-scale", a.transient_slow_scale.is_some()),
         ("--transient-slow-steps", a.transient_slow_steps.is_some()),
+        ("--transient-press-mm", a.transient_press_mm.is_some()),
     ];
     if let Some(g) = o.transient_gate.as_mut() {
         if let Some(w) = a.transient_window_s {
@@ -99,6 +125,12 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         if let Some(n) = a.transient_slow_steps {
             g.slow_steps = n;
         }
+        if let Some(mm) = a.transient_press_mm {
+            if !(mm.is_finite() && (0.0..=20.0).contains(&mm)) {
+                return Err(invalid("--transient-press-mm", mm, "must be in [0, 20]"));
+            }
+            g.press_m = mm * 1e-3;
+        }
     } else if let Some((flag, _)) = gate_flags.iter().find(|(_, given)| *given) {
         return Err(CliError::InvalidInput(format!(
             "{flag} needs the transient gate (--transient-gate-deg > 0 or --controller robust-closed-loop)"
@@ -106,4 +138,19 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
     }
     o.validate().map_err(CliError::InvalidInput)?;
     Ok(o)
+}
+
+/// The checks that need the scenario: the friction margin must leave friction at B.
+pub fn check_scenario(
+    o: &ClosedLoopOptions,
+    scenario: &tool_manip::scenario::Scenario,
+) -> Result<(), CliError> {
+    let mu = scenario.tool.mu;
+    if o.mpc.friction_margin >= mu {
+        return Err(CliError::InvalidInput(format!(
+            "--mpc-friction-margin {}: invalid MPC option friction_margin: must be below the tool's μ_B = {mu}",
+            o.mpc.friction_margin
+        )));
+    }
+    Ok(())
 }

@@ -20,14 +20,20 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     let config = trial_config(args, &scenario)?;
     let kind = super::robust::kind(args.controller);
     let options = match kind.closed_loop_options() {
-        Some(base) => Some(super::robust::apply(base, &args.robust)?),
-        None if super::robust::any(&args.robust) => {
+        Some(base) => Some(super::robust::with_deadline(
+            super::robust::apply(base, &args.robust)?,
+            args.mpc_deadline_ms,
+        )?),
+        None if super::robust::any(&args.robust) || args.mpc_deadline_ms.is_some() => {
             return Err(CliError::InvalidInput(
-                "the --mpc-* and --transient-* flags need a closed-loop --controller".into(),
+                "the --mpc-*, --estimator-* and --transient-* flags need a closed-loop --controller".into(),
             ))
         }
         None => None,
     };
+    if let Some(o) = &options {
+        super::robust::check_scenario(o, &scenario)?;
+    }
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
     let result = match &options {
         Some(o) => run_closed_loop(&scenario, &plan, &config, o),

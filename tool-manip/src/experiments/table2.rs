@@ -144,22 +144,44 @@ fn trial(
             error: Some(e.to_string()),
         },
     };
-    let r = randomized(scenario, seed);
-    let mut c = TrialConfig::new(scenario);
-    c.seed = seed;
-    c.plant = r.config(&c.plant);
-    c.plant_scenario = r.scenario;
-    for spec in &cell.disturbances {
-        match parse_disturbance(spec, scenario) {
-            Ok(d) => c.disturbances.push(d),
-            Err(e) => return outcome(Err(TrialError::Setup(e.to_string()))),
-        }
-    }
+    let c = match trial_config(scenario, seed, &cell.disturbances) {
+        Ok(c) => c,
+        Err(e) => return outcome(Err(e)),
+    };
     let result = match &controller.closed_loop {
         None => run_controller(scenario, plan, &c, ControllerKind::OpenLoop),
         Some(options) => run_closed_loop(scenario, plan, &c, options),
     };
     outcome(result.map(|t| t.summary))
+}
+
+/// The trial of Table II with `seed`: the plant randomised from it (±10 %), the
+/// noise seeded by it, and the disturbances `specs`.
+pub fn trial_config(
+    scenario: &Scenario,
+    seed: u64,
+    specs: &[String],
+) -> Result<TrialConfig, TrialError> {
+    let r = randomized(scenario, seed);
+    let mut c = TrialConfig::new(scenario);
+    c.seed = seed;
+    c.plant = r.config(&c.plant);
+    c.plant_scenario = r.scenario;
+    for spec in specs {
+        let d = parse_disturbance(spec, scenario).map_err(|e| TrialError::Setup(e.to_string()))?;
+        c.disturbances.push(d);
+    }
+    Ok(c)
+}
+
+/// The Disturbance 2 trial of Table II with `seed`: a knock of `knock_n` at `time_s`.
+pub fn d2_knock_trial(
+    scenario: &Scenario,
+    seed: u64,
+    time_s: f64,
+    knock_n: f64,
+) -> Result<TrialConfig, TrialError> {
+    trial_config(scenario, seed, &[knock_spec(time_s, knock_n)])
 }
 
 /// Runs every cell × controller × trial on `workers` threads; `progress` is

@@ -10,7 +10,8 @@
 
 use std::collections::VecDeque;
 
-use crate::mpc::{MpcController, MpcMeasurement, MpcOptions, MpcStatus};
+use crate::mechanics::{NV, TH_G, TH_T};
+use crate::mpc::{CommandGeometry, MpcController, MpcMeasurement, MpcOptions, MpcStatus};
 use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
@@ -36,9 +37,14 @@ pub struct TransientGate {
     /// Re-plan as soon as the transient has settled instead of at the next period.
     pub replan_on_settle: bool,
     /// The first `slow_steps` MPC steps after a transient scale the first-step rate bounds
-    /// θ_t ± Δ by this ∈ (0, 1].
+    /// θ_t ± Δ by this ∈ (0, 1], and the commanded tool rotation is clamped to it (the
+    /// first rate rows are elastic, so their bounds alone are soft).
     pub slow_rate_scale: f64,
     pub slow_steps: usize,
+    /// While gated, press the held gripper pose this far along the tool axis towards the
+    /// tip (m, ≥ 0; 0 = just hold): a reflex that keeps the tip on B while the tool is
+    /// being knocked.
+    pub press_m: f64,
 }
 
 impl Default for TransientGate {
@@ -50,6 +56,7 @@ impl Default for TransientGate {
             replan_on_settle: true,
             slow_rate_scale: 1.0,
             slow_steps: 0,
+            press_m: 0.0,
         }
     }
 }
@@ -70,6 +77,9 @@ impl TransientGate {
         let r = self.slow_rate_scale;
         if !(r.is_finite() && r > 0.0 && r <= 1.0) {
             return bad("slow_rate_scale", format!("{r} must be in (0, 1]"));
+        }
+        if !(self.press_m.is_finite() && (0.0..=0.02).contains(&self.press_m)) {
+            return bad("press_m", format!("{} must be in [0, 0.02] m", self.press_m));
         }
         Ok(())
     }
@@ -133,8 +143,15 @@ impl ClosedLoopOptions {
                     String::new()
                 }
             ));
+            if g.press_m > 0.0 {
+                parts.push(format!("press {} mm while gated", g.press_m * 1e3));
+            }
         }
-        parts.push(format!("estimator every {:.2} s", self.estimator_period_s));
+        parts.push(format!(
+            "estimator every {:.2} s; solve budget {} ms",
+            self.estimator_period_s,
+            m.deadline.as_millis()
+        ));
         parts.join("; ")
     }
 
@@ -154,6 +171,9 @@ impl ClosedLoopOptions {
     }
 }
 
+/// The least budget of the first, cold MPC solve.
+pub const FIRST_SOLVE_BUDGET: std::time::Duration = std::time::Duration::from_millis(400);
+
 pub struct ClosedLoopController {
     mpc: MpcController,
     gate: Option<TransientGate>,
@@ -163,6 +183,14 @@ pub struct ClosedLoopController {
     replan_pending: bool,
     /// MPC steps still to run with the slowed first move.
     slow_left: usize,
+    /// MPC updates are held back by the gate at the current step.
+    gating: bool,
+    geometry: CommandGeometry,
+    /// Δ_T of the MPC per knot.
+    rate_t_rad: f64,
+    /// The per-solve budget after the first solve; the first (cold) one gets at least
+    /// [`FIRST_SOLVE_BUDGET`], as the robot waits for it before it moves.
+    steady_deadline: Option<std::time::Duration>,
     /// Readings kept for the transient gate (longer than one period).
     history_s: f64,
     start: OpenLoopController,
@@ -205,11 +233,20 @@ impl ClosedLoopController {
         let period_s = options.mpc.period_s;
         let gate = options.transient_gate;
         let history_s = gate.map_or(period_s, |g| period_s.max(g.window_s + 0.15));
-        let mpc = MpcController::new(scenario, reference.clone(), options.mpc)
+        let steady = options.mpc.deadline;
+        let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)
             .map_err(|e| e.to_string())?;
+        let steady_deadline = (steady < FIRST_SOLVE_BUDGET).then(|| {
+            mpc.set_deadline(FIRST_SOLVE_BUDGET);
+            steady
+        });
         Ok(Self {
+            steady_deadline,
+            rate_t_rad: mpc.nlp().rate_bounds_rad()[1],
             mpc,
             gate,
+            gating: false,
+            geometry: CommandGeometry::new(scenario),
             last_transient_s: None,
             replan_pending: false,
             slow_left: 0,
@@ -272,6 +309,34 @@ impl ClosedLoopController {
         })
     }
 
+    /// The command of knot `z` with the tool rotation limited to `scale` Δ_T from the
+    /// measured tool angle; θ_G follows through the knot's grasp offset and the grasp
+    /// position is recomputed for the limited angle.
+    fn clamp_rotation(
+        &self,
+        z: &[f64; NV],
+        m: &MpcMeasurement,
+        scale: f64,
+    ) -> Option<GripperCommand> {
+        let limit = scale * self.rate_t_rad;
+        let offset = z[TH_T] - z[TH_G];
+        let mut limited = *z;
+        limited[TH_T] = z[TH_T].clamp(m.theta_t_rad - limit, m.theta_t_rad + limit);
+        limited[TH_G] = limited[TH_T] - offset;
+        self.geometry.knot_command(&limited, m.pivot_m, m.size_m)
+    }
+
+    /// `command` with its pose moved `press_m` along the tool axis towards the tip (the
+    /// tool angle from the commanded gripper angle and the latest θ_S).
+    fn pressed(&self, mut command: GripperCommand, press_m: f64) -> GripperCommand {
+        let theta_s = self.tactile.back().map_or(0.0, |&(_, x)| x);
+        let theta_t = command.pose[2] + theta_s + self.tool_gamma_rad;
+        // The tip lies along +y of Σ_T from the grasp.
+        command.pose[0] -= press_m * theta_t.sin();
+        command.pose[1] += press_m * theta_t.cos();
+        command
+    }
+
     /// Updates the transient state at `time_s`; true while MPC updates are gated.
     fn gated(&mut self, time_s: f64) -> bool {
         let Some(g) = self.gate else {
@@ -301,7 +366,8 @@ impl ClosedLoopController {
                 self.next_solve_s += self.period_s;
             }
         }
-        if self.gated(time_s) {
+        self.gating = self.gated(time_s);
+        if self.gating {
             return false;
         }
         let settle_replan = self.replan_pending && self.gate.is_some_and(|g| g.replan_on_settle);
@@ -358,16 +424,28 @@ impl Controller for ClosedLoopController {
                     let _ = self.mpc.set_first_rate_scale(scale);
                 }
                 let step = self.mpc.step(time_s, m);
+                if let Some(d) = self.steady_deadline.take() {
+                    self.mpc.set_deadline(d);
+                }
                 self.last = Some(SolveRecord {
                     iterations: step.iterations,
                     solve_time_s: step.solve_time_s,
                     status: status_text(&step.status),
                     fallback: step.fallback,
                 });
-                self.held = Some(step.command);
+                let clamped = (scale < 1.0)
+                    .then(|| step.knot.and_then(|z| self.clamp_rotation(&z, &m, scale)))
+                    .flatten();
+                self.held = Some(clamped.unwrap_or(step.command));
             }
         }
-        self.held.unwrap_or_else(|| self.start.command(time_s))
+        let command = self.held.unwrap_or_else(|| self.start.command(time_s));
+        match self.gate {
+            Some(g) if self.gating && g.press_m > 0.0 && self.held.is_some() => {
+                self.pressed(command, g.press_m)
+            }
+            _ => command,
+        }
     }
 
     fn last_solve(&mut self) -> Option<SolveRecord> {

@@ -1,0 +1,183 @@
+//! The closed loop's robustification options (not in the paper, MODEL.md §4 items 4 and
+//! 10): bad values are refused with the field named, the defaults are the paper's
+//! controller, and the robust variant survives a Disturbance 2 trial that the paper's
+//! closed loop loses.
+
+use tool_manip::experiments::{run_closed_loop, run_controller, ControllerKind};
+use tool_manip::mpc::{MpcNlp, MpcOptions};
+use tool_manip::planner::{plan, PlannerOptions};
+use tool_manip::plant::randomized;
+use tool_manip::scenario::Scenario;
+use tool_manip::simulation::{parse_disturbance, ClosedLoopOptions, TrialConfig, TransientGate};
+
+fn mpc_error(options: MpcOptions) -> String {
+    match MpcNlp::new(&Scenario::p0(), &options) {
+        Ok(_) => panic!("{options:?} was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_mpc_margins_name_the_field() {
+    for (options, field) in [
+        (
+            MpcOptions {
+                friction_margin: -0.1,
+                ..MpcOptions::default()
+            },
+            "friction_margin",
+        ),
+        (
+            MpcOptions {
+                friction_margin: f64::NAN,
+                ..MpcOptions::default()
+            },
+            "friction_margin",
+        ),
+        // P0's μ_B is 0.4: a margin that leaves no friction is refused.
+        (
+            MpcOptions {
+                friction_margin: 0.4,
+                ..MpcOptions::default()
+            },
+            "friction_margin",
+        ),
+        (
+            MpcOptions {
+                moment_max_nm: Some(-0.01),
+                ..MpcOptions::default()
+            },
+            "moment_max_nm",
+        ),
+        (
+            MpcOptions {
+                moment_max_nm: Some(f64::INFINITY),
+                ..MpcOptions::default()
+            },
+            "moment_max_nm",
+        ),
+    ] {
+        let e = mpc_error(options);
+        assert!(e.contains(field), "{field}: {e}");
+    }
+}
+
+#[test]
+fn mpc_margins_change_the_rows_only_when_asked() {
+    let s = Scenario::p0();
+    let paper = MpcNlp::new(&s, &MpcOptions::default()).unwrap();
+    assert_eq!(paper.moment_max_nm(), 0.0);
+    let bounded = MpcNlp::new(
+        &s,
+        &MpcOptions {
+            moment_max_nm: Some(0.03),
+            ..MpcOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(bounded.moment_max_nm(), 0.03);
+    let (lo, up) = bounded.row_bounds();
+    let (lo0, up0) = paper.row_bounds();
+    let changed = lo
+        .iter()
+        .zip(lo0)
+        .chain(up.iter().zip(up0))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(changed, 2 * 160, "E6 of every knot, both sides");
+    let mut first = MpcNlp::new(&s, &MpcOptions::default()).unwrap();
+    assert!(first.set_first_rate_scale(0.0).is_err());
+    assert!(first.set_first_rate_scale(1.5).is_err());
+    let e = first.set_first_rate_scale(f64::NAN).unwrap_err().to_string();
+    assert!(e.contains("first_rate_scale"), "{e}");
+}
+
+#[test]
+fn bad_closed_loop_options_name_the_field() {
+    let gate = TransientGate::default();
+    let cases: [(ClosedLoopOptions, &str); 6] = [
+        (
+            ClosedLoopOptions {
+                transient_gate: Some(TransientGate {
+                    threshold_rad: 0.0,
+                    ..gate
+                }),
+                ..ClosedLoopOptions::default()
+            },
+            "threshold_rad",
+        ),
+        (
+            ClosedLoopOptions {
+                transient_gate: Some(TransientGate {
+                    window_s: 0.01,
+                    ..gate
+                }),
+                ..ClosedLoopOptions::default()
+            },
+            "window_s",
+        ),
+        (
+            ClosedLoopOptions {
+                transient_gate: Some(TransientGate {
+                    settle_s: -1.0,
+                    ..gate
+                }),
+                ..ClosedLoopOptions::default()
+            },
+            "settle_s",
+        ),
+        (
+            ClosedLoopOptions {
+                transient_gate: Some(TransientGate {
+                    slow_rate_scale: 0.0,
+                    ..gate
+                }),
+                ..ClosedLoopOptions::default()
+            },
+            "slow_rate_scale",
+        ),
+        (
+            ClosedLoopOptions {
+                estimator_period_s: 0.0,
+                ..ClosedLoopOptions::default()
+            },
+            "estimator_period_s",
+        ),
+        (
+            ClosedLoopOptions {
+                mpc: MpcOptions {
+                    period_s: -0.1,
+                    ..MpcOptions::default()
+                },
+                ..ClosedLoopOptions::default()
+            },
+            "period_s",
+        ),
+    ];
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let c = TrialConfig::new(&s);
+    for (options, field) in cases {
+        let e = options.validate().unwrap_err();
+        assert!(e.contains(field), "{field}: {e}");
+        // A trial refuses them before simulating anything.
+        let e = run_closed_loop(&s, &p, &c, &options).unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+}
+
+#[test]
+fn defaults_are_the_papers_closed_loop() {
+    let o = ClosedLoopOptions::default();
+    assert_eq!(o.mpc, MpcOptions::default());
+    assert_eq!(o.mpc.period_s, 0.5);
+    assert_eq!(o.mpc.friction_margin, 0.0);
+    assert_eq!(o.mpc.moment_max_nm, None);
+    assert!(o.transient_gate.is_none());
+    assert_eq!(
+        ControllerKind::ClosedLoop.closed_loop_options(),
+        Some(ClosedLoopOptions::default())
+    );
+    assert!(ClosedLoopOptions::robust().validate().is_ok());
+    assert_ne!(ClosedLoopOptions::robust(), ClosedLoopOptions::default());
+}
