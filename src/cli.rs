@@ -162,6 +162,8 @@ pub struct SimulateArgs {
 }
 
 /// Controllers available to `simulate`.
+// The variant names are the CLI's values (open-loop, closed-loop, robust-closed-loop).
+#[allow(clippy::enum_variant_names)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Controller {
     /// Replay the offline plan through the stiffness controller (the paper's open loop).
@@ -230,6 +232,8 @@ pub struct ExperimentArgs {
     pub which: ExperimentCommand,
 }
 
+// Parsed once per run: the size of the largest variant's arguments does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum ExperimentCommand {
     /// Table II: open vs closed loop under Disturbance 1 (initial in-grasp rotation 5°, 10°,

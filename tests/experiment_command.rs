@@ -74,11 +74,21 @@ fn table2_robustification_flags_are_checked_before_running() {
         // The flags change the robust column only: without it they are refused.
         (vec!["--mpc-moment-max-nm", "0.02"], "robust-closed-loop"),
         (
-            vec!["--controllers", "robust-closed-loop", "--mpc-moment-max-nm", "-1"],
+            vec![
+                "--controllers",
+                "robust-closed-loop",
+                "--mpc-moment-max-nm",
+                "-1",
+            ],
             "--mpc-moment-max-nm",
         ),
         (
-            vec!["--controllers", "robust-closed-loop", "--mpc-friction-margin", "0.5"],
+            vec![
+                "--controllers",
+                "robust-closed-loop",
+                "--mpc-friction-margin",
+                "0.5",
+            ],
             "friction_margin",
         ),
         (
@@ -86,7 +96,12 @@ fn table2_robustification_flags_are_checked_before_running() {
             "--mpc-rate-hz",
         ),
         (
-            vec!["--controllers", "robust-closed-loop", "--transient-press-mm", "50"],
+            vec![
+                "--controllers",
+                "robust-closed-loop",
+                "--transient-press-mm",
+                "50",
+            ],
             "--transient-press-mm",
         ),
         (vec!["--mpc-deadline-ms", "0"], "--mpc-deadline-ms"),
@@ -125,7 +140,13 @@ fn table2_runs_a_chosen_row_with_the_robust_column() {
     assert_eq!(results.len(), 2, "one row × two columns");
     assert_eq!(results[0]["controller"], "closed-loop");
     assert_eq!(results[1]["controller"], "robust-closed-loop");
-    assert!(json["closed_loop_options"][1].as_str().unwrap().contains("MPC"));
+    assert!(json["closed_loop_options"][1]
+        .as_str()
+        .unwrap()
+        .contains("MPC"));
     let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
-    assert!(md.contains("| disturbance | closed loop | robust closed loop |"), "{md}");
+    assert!(
+        md.contains("| disturbance | closed loop | robust closed loop |"),
+        "{md}"
+    );
 }

@@ -81,7 +81,12 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
     for (args, needle) in [
         (vec!["--mpc-friction-margin", "0.1"], "closed-loop"),
         (
-            vec!["--controller", "closed-loop", "--mpc-friction-margin", "-0.1"],
+            vec![
+                "--controller",
+                "closed-loop",
+                "--mpc-friction-margin",
+                "-0.1",
+            ],
             "--mpc-friction-margin",
         ),
         (
@@ -89,7 +94,12 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
             "--transient-settle-s",
         ),
         (
-            vec!["--controller", "robust-closed-loop", "--transient-slow-scale", "2"],
+            vec![
+                "--controller",
+                "robust-closed-loop",
+                "--transient-slow-scale",
+                "2",
+            ],
             "slow_rate_scale",
         ),
         (

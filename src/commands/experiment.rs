@@ -5,8 +5,8 @@ use std::process::ExitCode;
 use std::sync::Mutex;
 
 use tool_manip::experiments::{
-    calibrate_knock, run_table2, table2_markdown, ControllerKind, KnockCalibration,
-    Table2Config, Table2Controller, CELL_NAMES,
+    calibrate_knock, run_table2, table2_markdown, ControllerKind, KnockCalibration, Table2Config,
+    Table2Controller, CELL_NAMES,
 };
 use tool_manip::planner::Plan;
 use tool_manip::planner::{self, PlannerOptions};
@@ -31,7 +31,10 @@ fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliErr
     let kinds: Vec<ControllerKind> = if args.controllers.is_empty() {
         vec![ControllerKind::OpenLoop, ControllerKind::ClosedLoop]
     } else {
-        args.controllers.iter().map(|&c| super::robust::kind(c)).collect()
+        args.controllers
+            .iter()
+            .map(|&c| super::robust::kind(c))
+            .collect()
     };
     let robust = kinds.contains(&ControllerKind::RobustClosedLoop);
     if super::robust::any(&args.robust) && !robust {

@@ -62,7 +62,10 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         let period = 1.0 / hz;
         o.mpc.period_s = period;
         // The budget of one solve stays below the period.
-        o.mpc.deadline = o.mpc.deadline.min(std::time::Duration::from_secs_f64(0.8 * period));
+        o.mpc.deadline = o
+            .mpc
+            .deadline
+            .min(std::time::Duration::from_secs_f64(0.8 * period));
     }
     if let Some(hz) = a.estimator_rate_hz {
         if !(hz.is_finite() && hz > 0.0 && hz <= 20.0) {
@@ -82,7 +85,11 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
     }
     if let Some(dmu) = a.mpc_friction_margin {
         if !(dmu.is_finite() && dmu >= 0.0) {
-            return Err(invalid("--mpc-friction-margin", dmu, "must be finite and ≥ 0"));
+            return Err(invalid(
+                "--mpc-friction-margin",
+                dmu,
+                "must be finite and ≥ 0",
+            ));
         }
         o.mpc.friction_margin = dmu;
     }
@@ -94,7 +101,11 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
     }
     if let Some(deg) = a.transient_gate_deg {
         if !(deg.is_finite() && deg >= 0.0) {
-            return Err(invalid("--transient-gate-deg", deg, "must be finite and ≥ 0"));
+            return Err(invalid(
+                "--transient-gate-deg",
+                deg,
+                "must be finite and ≥ 0",
+            ));
         }
         o.transient_gate = (deg > 0.0).then(|| TransientGate {
             threshold_rad: deg.to_radians(),

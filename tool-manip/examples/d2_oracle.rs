@@ -64,10 +64,7 @@ fn main() {
                 })
                 .expect("trial runs");
                 // Survival of the knock: no failure within 3 s after it.
-                let failed_early = r
-                    .summary
-                    .failure_time_s
-                    .is_some_and(|t| t < t_knock + 3.0);
+                let failed_early = r.summary.failure_time_s.is_some_and(|t| t < t_knock + 3.0);
                 if !failed_early {
                     saved.push(format!("press {press_mm} mm, rotate {rotate_deg}°"));
                 }

@@ -10,7 +10,10 @@ fn main() {
         .skip(1)
         .map(|s| s.parse().expect("seed"))
         .collect();
-    let (first, last) = (args.first().copied().unwrap_or(0), args.get(1).copied().unwrap_or(19));
+    let (first, last) = (
+        args.first().copied().unwrap_or(0),
+        args.get(1).copied().unwrap_or(19),
+    );
     let s = Scenario::p0();
     println!("seed mu_a mu_b m_o_kg m_t_kg grip_factor");
     for seed in first..=last {

@@ -8,7 +8,7 @@ use tool_manip::mpc::{MpcNlp, MpcOptions};
 use tool_manip::planner::{plan, PlannerOptions};
 use tool_manip::plant::randomized;
 use tool_manip::scenario::Scenario;
-use tool_manip::simulation::{parse_disturbance, ClosedLoopOptions, TrialConfig, TransientGate};
+use tool_manip::simulation::{ClosedLoopOptions, TransientGate, TrialConfig};
 
 fn mpc_error(options: MpcOptions) -> String {
     match MpcNlp::new(&Scenario::p0(), &options) {
@@ -88,7 +88,10 @@ fn mpc_margins_change_the_rows_only_when_asked() {
     let mut first = MpcNlp::new(&s, &MpcOptions::default()).unwrap();
     assert!(first.set_first_rate_scale(0.0).is_err());
     assert!(first.set_first_rate_scale(1.5).is_err());
-    let e = first.set_first_rate_scale(f64::NAN).unwrap_err().to_string();
+    let e = first
+        .set_first_rate_scale(f64::NAN)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("first_rate_scale"), "{e}");
 }
 
@@ -161,7 +164,9 @@ fn bad_closed_loop_options_name_the_field() {
         let e = options.validate().unwrap_err();
         assert!(e.contains(field), "{field}: {e}");
         // A trial refuses them before simulating anything.
-        let e = run_closed_loop(&s, &p, &c, &options).unwrap_err().to_string();
+        let e = run_closed_loop(&s, &p, &c, &options)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(field), "{field}: {e}");
     }
 }
@@ -180,4 +185,37 @@ fn defaults_are_the_papers_closed_loop() {
     );
     assert!(ClosedLoopOptions::robust().validate().is_ok());
     assert_ne!(ClosedLoopOptions::robust(), ClosedLoopOptions::default());
+}
+
+/// Table II's Disturbance 2 at 40 s (the calibrated −1.20 N knock), trial seed 2 (μ_B
+/// randomised to 0.367): the knock makes B slide and the grasp slip by 8.6°; the paper's
+/// closed loop then loses the box at 41.85 s (the estimate is 3° off after the slide and
+/// the MPC's next commands overload the grasp), the robust variant keeps it and reaches
+/// the goal. Found in the 20-trial screen; deterministic (seeded noise and randomisation).
+#[test]
+fn robust_variant_survives_a_d2_knock_that_the_paper_closed_loop_loses() {
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let c = tool_manip::experiments::d2_knock_trial(&s, 2, 40.0, -1.20).unwrap();
+    assert!(
+        (randomized(&s, 2).scenario.tool.mu - 0.367).abs() < 1e-3,
+        "the trial's μ_B"
+    );
+    let paper = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
+    assert!(!paper.summary.success, "{:?}", paper.summary);
+    let failed_at = paper.summary.failure_time_s.unwrap();
+    assert!((40.0..45.0).contains(&failed_at), "{:?}", paper.summary);
+    let robust = run_controller(&s, &p, &c, ControllerKind::RobustClosedLoop).unwrap();
+    assert!(robust.summary.success, "{:?}", robust.summary);
+    // It is the knock that it survives: the in-grasp rotation stays small.
+    let max_theta_s = robust
+        .rows
+        .iter()
+        .map(|r| r.theta_s_rad.abs())
+        .fold(0.0, f64::max);
+    assert!(
+        max_theta_s < 3f64.to_radians(),
+        "{}",
+        max_theta_s.to_degrees()
+    );
 }

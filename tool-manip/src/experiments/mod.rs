@@ -14,7 +14,7 @@ pub use figures::{figure4, figure5, run_figure_trials, FigureTrials};
 pub use interval::wilson_95;
 pub use parallel::parallel_map;
 pub use table2::{
-    cells, d2_knock_trial, run_table2, trial_config, table2_markdown, Cell, CellResult, Table2, Table2Config, Table2Controller,
-    TrialOutcome, CELL_NAMES,
+    cells, d2_knock_trial, run_table2, table2_markdown, trial_config, Cell, CellResult, Table2,
+    Table2Config, Table2Controller, TrialOutcome, CELL_NAMES,
 };
 pub use trial::{run_closed_loop, run_controller, ControllerKind};

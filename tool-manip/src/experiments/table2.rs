@@ -224,9 +224,7 @@ pub fn run_table2(
             total,
             &format!(
                 "{} {} seed {}",
-                cells[job.cell].label,
-                controllers[job.controller].name,
-                job.seed
+                cells[job.cell].label, controllers[job.controller].name, job.seed
             ),
         );
     };

@@ -16,9 +16,9 @@ use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
 use super::controller::{Controller, Sensed, SolveRecord};
-use super::runner::ESTIMATOR_PERIOD_S;
 use super::open_loop::OpenLoopController;
 use super::reference::Reference;
+use super::runner::ESTIMATOR_PERIOD_S;
 
 /// Gating of MPC updates on a tactile transient: while the GelSlim's θ_S changes fast
 /// (an in-grasp slip in progress, e.g. during a knock) the controller keeps its last
@@ -66,7 +66,10 @@ impl TransientGate {
     pub fn validate(&self) -> Result<(), String> {
         let bad = |field: &str, why: String| Err(format!("invalid transient gate {field}: {why}"));
         if !(self.threshold_rad.is_finite() && self.threshold_rad > 0.0) {
-            return bad("threshold_rad", format!("{} must be > 0", self.threshold_rad));
+            return bad(
+                "threshold_rad",
+                format!("{} must be > 0", self.threshold_rad),
+            );
         }
         if !(self.window_s.is_finite() && self.window_s >= 0.1) {
             return bad("window_s", format!("{} must be ≥ 0.1 s", self.window_s));
@@ -79,7 +82,10 @@ impl TransientGate {
             return bad("slow_rate_scale", format!("{r} must be in (0, 1]"));
         }
         if !(self.press_m.is_finite() && (0.0..=0.02).contains(&self.press_m)) {
-            return bad("press_m", format!("{} must be in [0, 0.02] m", self.press_m));
+            return bad(
+                "press_m",
+                format!("{} must be in [0, 0.02] m", self.press_m),
+            );
         }
         Ok(())
     }
@@ -107,10 +113,19 @@ impl Default for ClosedLoopOptions {
 }
 
 impl ClosedLoopOptions {
-    /// The robust variant (`--controller robust-closed-loop`): PROVISIONAL.
+    /// The robust variant (`--controller robust-closed-loop`): the MPC may use a bounded
+    /// grasp moment |m_G| ≤ ½ m_max (MODEL.md §2.13's suggested margin; m_max = 2 μ_C F_N r̄
+    /// of the nominal grasp, 0.089 N·m for P0), everything else as the paper. The offline
+    /// plan is unchanged. Chosen from the Disturbance 2 screen in the README's Table II
+    /// section, which also says where it hurts.
     pub fn robust() -> Self {
+        let grasp = crate::plant::PlantConfig::default();
+        let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
         Self {
-            transient_gate: Some(TransientGate::default()),
+            mpc: MpcOptions {
+                moment_max_nm: Some(ROBUST_MOMENT_FRACTION * m_max),
+                ..MpcOptions::default()
+            },
             ..Self::default()
         }
     }
@@ -136,9 +151,16 @@ impl ClosedLoopOptions {
                 g.threshold_rad.to_degrees(),
                 g.window_s,
                 g.settle_s,
-                if g.replan_on_settle { ", re-plan on settle" } else { "" },
+                if g.replan_on_settle {
+                    ", re-plan on settle"
+                } else {
+                    ""
+                },
                 if g.slow_steps > 0 {
-                    format!(", then {} steps at {}× rate", g.slow_steps, g.slow_rate_scale)
+                    format!(
+                        ", then {} steps at {}× rate",
+                        g.slow_steps, g.slow_rate_scale
+                    )
                 } else {
                     String::new()
                 }
@@ -170,6 +192,9 @@ impl ClosedLoopOptions {
         Ok(())
     }
 }
+
+/// The robust variant's MPC grasp-moment bound as a fraction of the nominal m_max.
+pub const ROBUST_MOMENT_FRACTION: f64 = 0.5;
 
 /// The least budget of the first, cold MPC solve.
 pub const FIRST_SOLVE_BUDGET: std::time::Duration = std::time::Duration::from_millis(400);
