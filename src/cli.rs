@@ -184,30 +184,30 @@ pub struct RobustArgs {
     /// MPC re-planning rate in Hz (paper: 2). The knot spacing and the rate bounds per knot
     /// follow it; the horizon keeps --mpc-horizon-knots knots; each solve's budget is 0.8 of
     /// the period (the first, cold solve gets 0.4 s).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub mpc_rate_hz: Option<f64>,
     /// Tactile estimator rate in Hz (paper and default: 2).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub estimator_rate_hz: Option<f64>,
     /// MPC horizon N in knots (default 160).
     #[arg(long, value_name = "N")]
     pub mpc_horizon_knots: Option<usize>,
     /// Friction margin Δμ at B: the MPC plans |f_t| ≤ (μ_B − Δμ) f_n (default 0).
-    #[arg(long, value_name = "DMU")]
+    #[arg(long, value_name = "DMU", allow_negative_numbers = true)]
     pub mpc_friction_margin: Option<f64>,
     /// Grasp moment bound of the MPC's rows, |m_G| ≤ this (N·m; default: the scenario's
     /// grasp.moment_max_nm, 0 for P0). The offline plan is not changed.
-    #[arg(long, value_name = "NM")]
+    #[arg(long, value_name = "NM", allow_negative_numbers = true)]
     pub mpc_moment_max_nm: Option<f64>,
     /// Gate MPC updates on a tactile transient: a θ_S change above DEG degrees within
     /// --transient-window-s holds the last command until θ_S has settled (0 = gate off).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub transient_gate_deg: Option<f64>,
     /// The span over which the θ_S change is measured (s, default 0.2).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub transient_window_s: Option<f64>,
     /// How long θ_S must be quiet before the MPC updates again (s, default 0.3).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub transient_settle_s: Option<f64>,
     /// After a transient, wait for the next regular MPC period instead of re-planning as soon
     /// as θ_S has settled.
@@ -215,14 +215,14 @@ pub struct RobustArgs {
     pub transient_no_replan: bool,
     /// After a transient, the first --transient-slow-steps MPC steps move at most this
     /// fraction of the rate bounds in their first knot (0 < f ≤ 1, default 1).
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
     pub transient_slow_scale: Option<f64>,
     /// How many MPC steps after a transient are slowed (default 0).
     #[arg(long, value_name = "N")]
     pub transient_slow_steps: Option<usize>,
     /// While gated, press the held gripper pose this many millimetres along the tool axis
     /// towards the tip (0 ≤ mm ≤ 20, default 0 = just hold).
-    #[arg(long, value_name = "MM")]
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub transient_press_mm: Option<f64>,
 }
 

@@ -144,7 +144,7 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         }
     } else if let Some((flag, _)) = gate_flags.iter().find(|(_, given)| *given) {
         return Err(CliError::InvalidInput(format!(
-            "{flag} needs the transient gate (--transient-gate-deg > 0 or --controller robust-closed-loop)"
+            "{flag} needs the transient gate (--transient-gate-deg > 0)"
         )));
     }
     o.validate().map_err(CliError::InvalidInput)?;
