@@ -170,9 +170,10 @@ pub enum Controller {
     OpenLoop,
     /// Tactile estimator + MPC (9) at N = 160, re-planning every 0.5 s (the paper's closed loop).
     ClosedLoop,
-    /// The closed loop with the robustifications that helped under Disturbance 2 (not in the
-    /// paper; see the README's Table II section); the --mpc-* and --transient-* flags
-    /// change it further.
+    /// Not in the paper: the closed loop with the MPC's grasp moment bounded by ½ m_max
+    /// (0.0445 N·m for P0; the offline plan unchanged). Under Disturbance 2 it won 94/100 vs
+    /// 48/100 at 40 s but 45/100 vs 67/100 at 150 s (README, Table II section); the --mpc-*
+    /// and --transient-* flags change it further.
     RobustClosedLoop,
 }
 
