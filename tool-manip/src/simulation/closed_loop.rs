@@ -2,19 +2,222 @@
 //! estimate, the encoders and the GelSlim reading form the measured state,
 //! the MPC re-plans from it, and its first knot is commanded until the next
 //! period. Before the first estimate exists the plan's own command is used.
+//!
+//! [`ClosedLoopOptions`] adds robustifications that are not in the paper (MODEL.md §4 items
+//! 4 and 10), all off by default: the MPC's friction margin at B and grasp-moment bound
+//! ([`MpcOptions::friction_margin`], [`MpcOptions::moment_max_nm`]), its rate
+//! ([`MpcOptions::period_s`]), and a tactile-transient gate ([`TransientGate`]).
 
 use std::collections::VecDeque;
 
-use crate::mpc::{MpcController, MpcMeasurement, MpcOptions, MpcStatus};
+use crate::mechanics::{NV, TH_G, TH_T};
+use crate::mpc::{CommandGeometry, MpcController, MpcMeasurement, MpcOptions, MpcStatus};
 use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::open_loop::OpenLoopController;
 use super::reference::Reference;
+use super::runner::ESTIMATOR_PERIOD_S;
+
+/// Gating of MPC updates on a tactile transient: while the GelSlim's θ_S changes fast
+/// (an in-grasp slip in progress, e.g. during a knock) the controller keeps its last
+/// command instead of re-planning from a state that is still moving and that the
+/// estimator mis-reads; once θ_S has settled it re-plans at once (event-triggered) and
+/// moves slowly for a few steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransientGate {
+    /// A change of θ_S (median of the last 0.1 s against the median 0.1 s ending
+    /// `window_s` earlier) above this is a transient (rad).
+    pub threshold_rad: f64,
+    /// The span over which the change is measured (s).
+    pub window_s: f64,
+    /// No MPC update until θ_S has been quiet for this long (s).
+    pub settle_s: f64,
+    /// Re-plan as soon as the transient has settled instead of at the next period.
+    pub replan_on_settle: bool,
+    /// The first `slow_steps` MPC steps after a transient scale the first-step rate bounds
+    /// θ_t ± Δ by this ∈ (0, 1], and the commanded tool rotation is clamped to it (the
+    /// first rate rows are elastic, so their bounds alone are soft).
+    pub slow_rate_scale: f64,
+    pub slow_steps: usize,
+    /// While gated, press the held gripper pose this far along the tool axis towards the
+    /// tip (m, ≥ 0; 0 = just hold): a reflex that keeps the tip on B while the tool is
+    /// being knocked.
+    pub press_m: f64,
+}
+
+impl Default for TransientGate {
+    fn default() -> Self {
+        Self {
+            threshold_rad: 0.75f64.to_radians(),
+            window_s: 0.2,
+            settle_s: 0.3,
+            replan_on_settle: true,
+            slow_rate_scale: 1.0,
+            slow_steps: 0,
+            press_m: 0.0,
+        }
+    }
+}
+
+impl TransientGate {
+    /// Range checks; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        let bad = |field: &str, why: String| Err(format!("invalid transient gate {field}: {why}"));
+        if !(self.threshold_rad.is_finite() && self.threshold_rad > 0.0) {
+            return bad(
+                "threshold_rad",
+                format!("{} must be > 0", self.threshold_rad),
+            );
+        }
+        if !(self.window_s.is_finite() && self.window_s >= 0.1) {
+            return bad("window_s", format!("{} must be ≥ 0.1 s", self.window_s));
+        }
+        if !(self.settle_s.is_finite() && self.settle_s >= 0.0) {
+            return bad("settle_s", format!("{} must be ≥ 0", self.settle_s));
+        }
+        let r = self.slow_rate_scale;
+        if !(r.is_finite() && r > 0.0 && r <= 1.0) {
+            return bad("slow_rate_scale", format!("{r} must be in (0, 1]"));
+        }
+        if !(self.press_m.is_finite() && (0.0..=0.02).contains(&self.press_m)) {
+            return bad(
+                "press_m",
+                format!("{} must be in [0, 0.02] m", self.press_m),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Settings of the closed loop. The default is the paper's controller: the MPC's defaults
+/// (2 Hz, no margins) and no gate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosedLoopOptions {
+    pub mpc: MpcOptions,
+    pub transient_gate: Option<TransientGate>,
+    /// Period of the tactile estimator in the trial (s); the paper's (and the default) is
+    /// the 2 Hz MPC rate. A faster MPC wants estimates as often as it re-plans.
+    pub estimator_period_s: f64,
+}
+
+impl Default for ClosedLoopOptions {
+    fn default() -> Self {
+        Self {
+            mpc: MpcOptions::default(),
+            transient_gate: None,
+            estimator_period_s: ESTIMATOR_PERIOD_S,
+        }
+    }
+}
+
+impl ClosedLoopOptions {
+    /// The robust variant (`--controller robust-closed-loop`): the MPC may use a bounded
+    /// grasp moment |m_G| ≤ ½ m_max (MODEL.md §2.13's suggested margin; m_max = 2 μ_C F_N r̄
+    /// of the nominal grasp, 0.089 N·m for P0), everything else as the paper. The offline
+    /// plan is unchanged. Chosen from the Disturbance 2 screen in the README's Table II
+    /// section, which also says where it hurts.
+    pub fn robust() -> Self {
+        let grasp = crate::plant::PlantConfig::default();
+        let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
+        Self {
+            mpc: MpcOptions {
+                moment_max_nm: Some(ROBUST_MOMENT_FRACTION * m_max),
+                ..MpcOptions::default()
+            },
+            ..Self::default()
+        }
+    }
+
+    /// A one-line description of what differs from the paper's closed loop.
+    pub fn describe(&self) -> String {
+        let m = &self.mpc;
+        let mut parts = vec![format!(
+            "MPC every {:.2} s, N = {} ({:.0} s lookahead)",
+            m.period_s,
+            m.horizon_knots,
+            m.period_s * m.horizon_knots as f64
+        )];
+        if m.friction_margin > 0.0 {
+            parts.push(format!("friction margin Δμ = {}", m.friction_margin));
+        }
+        if let Some(b) = m.moment_max_nm {
+            parts.push(format!("MPC grasp moment bound {b} N·m"));
+        }
+        if let Some(g) = &self.transient_gate {
+            parts.push(format!(
+                "transient gate {:.2}° / {:.2} s, settle {:.2} s{}{}",
+                g.threshold_rad.to_degrees(),
+                g.window_s,
+                g.settle_s,
+                if g.replan_on_settle {
+                    ", re-plan on settle"
+                } else {
+                    ""
+                },
+                if g.slow_steps > 0 {
+                    format!(
+                        ", then {} steps at {}× rate",
+                        g.slow_steps, g.slow_rate_scale
+                    )
+                } else {
+                    String::new()
+                }
+            ));
+            if g.press_m > 0.0 {
+                parts.push(format!("press {} mm while gated", g.press_m * 1e3));
+            }
+        }
+        parts.push(format!(
+            "estimator every {:.2} s; solve budget {} ms",
+            self.estimator_period_s,
+            m.deadline.as_millis()
+        ));
+        parts.join("; ")
+    }
+
+    /// Range checks of every part; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        self.mpc.validate().map_err(|e| e.to_string())?;
+        if let Some(g) = &self.transient_gate {
+            g.validate()?;
+        }
+        let p = self.estimator_period_s;
+        if !(p.is_finite() && p >= 0.05) {
+            return Err(format!(
+                "invalid closed-loop option estimator_period_s: {p} must be ≥ 0.05 s (the plant step)"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The robust variant's MPC grasp-moment bound as a fraction of the nominal m_max.
+pub const ROBUST_MOMENT_FRACTION: f64 = 0.5;
+
+/// The least budget of the first, cold MPC solve.
+pub const FIRST_SOLVE_BUDGET: std::time::Duration = std::time::Duration::from_millis(400);
 
 pub struct ClosedLoopController {
     mpc: MpcController,
+    gate: Option<TransientGate>,
+    /// Time of the last step at which θ_S was changing fast.
+    last_transient_s: Option<f64>,
+    /// A transient has been seen and no MPC update has followed it yet.
+    replan_pending: bool,
+    /// MPC steps still to run with the slowed first move.
+    slow_left: usize,
+    /// MPC updates are held back by the gate at the current step.
+    gating: bool,
+    geometry: CommandGeometry,
+    /// Δ_T of the MPC per knot.
+    rate_t_rad: f64,
+    /// The per-solve budget after the first solve; the first (cold) one gets at least
+    /// [`FIRST_SOLVE_BUDGET`], as the robot waits for it before it moves.
+    steady_deadline: Option<std::time::Duration>,
+    /// Readings kept for the transient gate (longer than one period).
+    history_s: f64,
     start: OpenLoopController,
     period_s: f64,
     next_solve_s: f64,
@@ -33,11 +236,46 @@ impl ClosedLoopController {
         start_gripper_pose: [f64; 3],
         options: MpcOptions,
     ) -> Result<Self, String> {
-        let period_s = options.period_s;
-        let mpc =
-            MpcController::new(scenario, reference.clone(), options).map_err(|e| e.to_string())?;
+        Self::with_options(
+            scenario,
+            reference,
+            start_gripper_pose,
+            ClosedLoopOptions {
+                mpc: options,
+                ..ClosedLoopOptions::default()
+            },
+        )
+    }
+
+    /// The closed loop with robustification options (validated; the error names the field).
+    pub fn with_options(
+        scenario: &Scenario,
+        reference: Reference,
+        start_gripper_pose: [f64; 3],
+        options: ClosedLoopOptions,
+    ) -> Result<Self, String> {
+        options.validate()?;
+        let period_s = options.mpc.period_s;
+        let gate = options.transient_gate;
+        let history_s = gate.map_or(period_s, |g| period_s.max(g.window_s + 0.15));
+        let steady = options.mpc.deadline;
+        let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)
+            .map_err(|e| e.to_string())?;
+        let steady_deadline = (steady < FIRST_SOLVE_BUDGET).then(|| {
+            mpc.set_deadline(FIRST_SOLVE_BUDGET);
+            steady
+        });
         Ok(Self {
+            steady_deadline,
+            rate_t_rad: mpc.nlp().rate_bounds_rad()[1],
             mpc,
+            gate,
+            gating: false,
+            geometry: CommandGeometry::new(scenario),
+            last_transient_s: None,
+            replan_pending: false,
+            slow_left: 0,
+            history_s,
             start: OpenLoopController::new(scenario, reference, start_gripper_pose),
             period_s,
             next_solve_s: period_s,
@@ -64,24 +302,110 @@ impl ClosedLoopController {
         while self
             .tactile
             .front()
-            .is_some_and(|&(time, _)| time < t.time_s - self.period_s)
+            .is_some_and(|&(time, _)| time < t.time_s - self.history_s)
         {
             self.tactile.pop_front();
         }
     }
 
+    /// Median θ_S of the readings of the last MPC period.
     fn theta_s_median_rad(&self) -> f64 {
-        let mut v: Vec<f64> = self.tactile.iter().map(|&(_, x)| x).collect();
+        let now = self.tactile.back().map_or(0.0, |&(t, _)| t);
+        self.median_between(now - self.period_s, now).unwrap_or(0.0)
+    }
+
+    /// Median of the readings captured in (from, to].
+    fn median_between(&self, from_s: f64, to_s: f64) -> Option<f64> {
+        let mut v: Vec<f64> = self
+            .tactile
+            .iter()
+            .filter(|&&(t, _)| t > from_s - 1e-9 && t <= to_s + 1e-9)
+            .map(|&(_, x)| x)
+            .collect();
         if v.is_empty() {
-            return 0.0;
+            return None;
         }
         v.sort_by(f64::total_cmp);
         let mid = v.len() / 2;
-        if v.len() % 2 == 1 {
+        Some(if v.len() % 2 == 1 {
             v[mid]
         } else {
             0.5 * (v[mid - 1] + v[mid])
+        })
+    }
+
+    /// The command of knot `z` with the tool rotation limited to `scale` Δ_T from the
+    /// measured tool angle; θ_G follows through the knot's grasp offset and the grasp
+    /// position is recomputed for the limited angle.
+    fn clamp_rotation(
+        &self,
+        z: &[f64; NV],
+        m: &MpcMeasurement,
+        scale: f64,
+    ) -> Option<GripperCommand> {
+        let limit = scale * self.rate_t_rad;
+        let offset = z[TH_T] - z[TH_G];
+        let mut limited = *z;
+        limited[TH_T] = z[TH_T].clamp(m.theta_t_rad - limit, m.theta_t_rad + limit);
+        limited[TH_G] = limited[TH_T] - offset;
+        self.geometry.knot_command(&limited, m.pivot_m, m.size_m)
+    }
+
+    /// `command` with its pose moved `press_m` along the tool axis towards the tip (the
+    /// tool angle from the commanded gripper angle and the latest θ_S).
+    fn pressed(&self, mut command: GripperCommand, press_m: f64) -> GripperCommand {
+        let theta_s = self.tactile.back().map_or(0.0, |&(_, x)| x);
+        let theta_t = command.pose[2] + theta_s + self.tool_gamma_rad;
+        // The tip lies along +y of Σ_T from the grasp.
+        command.pose[0] -= press_m * theta_t.sin();
+        command.pose[1] += press_m * theta_t.cos();
+        command
+    }
+
+    /// Updates the transient state at `time_s`; true while MPC updates are gated.
+    fn gated(&mut self, time_s: f64) -> bool {
+        let Some(g) = self.gate else {
+            return false;
+        };
+        let Some(&(now, _)) = self.tactile.back() else {
+            return false;
+        };
+        let recent = self.median_between(now - 0.1, now);
+        let earlier = self.median_between(now - g.window_s - 0.1, now - g.window_s);
+        if let (Some(a), Some(b)) = (recent, earlier) {
+            if (a - b).abs() > g.threshold_rad {
+                self.last_transient_s = Some(time_s);
+                self.replan_pending = true;
+            }
         }
+        self.last_transient_s
+            .is_some_and(|t| time_s < t + g.settle_s - 1e-9)
+    }
+
+    /// Whether an MPC update is due at `time_s`: the period, or the end of a transient.
+    fn due(&mut self, time_s: f64) -> bool {
+        let scheduled = time_s + 1e-9 >= self.next_solve_s;
+        if scheduled {
+            self.next_solve_s += self.period_s;
+            while self.next_solve_s <= time_s + 1e-9 {
+                self.next_solve_s += self.period_s;
+            }
+        }
+        self.gating = self.gated(time_s);
+        if self.gating {
+            return false;
+        }
+        let settle_replan = self.replan_pending && self.gate.is_some_and(|g| g.replan_on_settle);
+        if self.replan_pending && (scheduled || settle_replan) {
+            self.replan_pending = false;
+            self.slow_left = self.gate.map_or(0, |g| g.slow_steps);
+            if settle_replan {
+                // The next regular update is one period after this one.
+                self.next_solve_s = time_s + self.period_s;
+            }
+            return true;
+        }
+        scheduled
     }
 
     fn measurement(&mut self, sensed: &Sensed<'_>) -> Option<MpcMeasurement> {
@@ -111,20 +435,42 @@ fn status_text(status: &MpcStatus) -> String {
 impl Controller for ClosedLoopController {
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand {
         self.record_tactile(sensed);
-        if time_s + 1e-9 >= self.next_solve_s {
-            self.next_solve_s += self.period_s;
+        if self.due(time_s) {
             if let Some(m) = self.measurement(sensed) {
+                let scale = match self.gate {
+                    Some(g) if self.slow_left > 0 => {
+                        self.slow_left -= 1;
+                        g.slow_rate_scale
+                    }
+                    _ => 1.0,
+                };
+                if self.gate.is_some() {
+                    // Validated in (0, 1]: the setter cannot fail.
+                    let _ = self.mpc.set_first_rate_scale(scale);
+                }
                 let step = self.mpc.step(time_s, m);
+                if let Some(d) = self.steady_deadline.take() {
+                    self.mpc.set_deadline(d);
+                }
                 self.last = Some(SolveRecord {
                     iterations: step.iterations,
                     solve_time_s: step.solve_time_s,
                     status: status_text(&step.status),
                     fallback: step.fallback,
                 });
-                self.held = Some(step.command);
+                let clamped = (scale < 1.0)
+                    .then(|| step.knot.and_then(|z| self.clamp_rotation(&z, &m, scale)))
+                    .flatten();
+                self.held = Some(clamped.unwrap_or(step.command));
             }
         }
-        self.held.unwrap_or_else(|| self.start.command(time_s))
+        let command = self.held.unwrap_or_else(|| self.start.command(time_s));
+        match self.gate {
+            Some(g) if self.gating && g.press_m > 0.0 && self.held.is_some() => {
+                self.pressed(command, g.press_m)
+            }
+            _ => command,
+        }
     }
 
     fn last_solve(&mut self) -> Option<SolveRecord> {
