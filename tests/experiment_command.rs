@@ -75,7 +75,11 @@ fn figures_with_one_trial_write_both_figures() {
     for name in ["fig4.png", "fig5.png"] {
         let png = std::fs::read(scratch.path().join("figs").join(name)).unwrap();
         assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{name} is a PNG");
-        assert!(png.len() > 10_000, "{name} has content ({} bytes)", png.len());
+        assert!(
+            png.len() > 10_000,
+            "{name} has content ({} bytes)",
+            png.len()
+        );
     }
 }
 
