@@ -14,6 +14,8 @@
 
 use ipopt::{EvalError, Nlp, Sparsity};
 
+pub use crate::mechanics::chain::RATE_ROWS;
+use crate::mechanics::chain::{chain_rate_jacobian_values, chain_rate_rows, RATE_NNZ, RATE_VARS};
 use crate::mechanics::{KnotModel, NR, NV, TH_O, TH_T, U_X, U_Y};
 use crate::params::ModelParams;
 use crate::scenario::Scenario;
@@ -28,12 +30,8 @@ pub const SLACK_O_MINUS: usize = 1;
 pub const SLACK_T_PLUS: usize = 2;
 pub const SLACK_T_MINUS: usize = 3;
 pub const SLACKS: usize = 4;
-/// Rate rows per interval: θ_O, then θ_T.
-pub const RATE_ROWS: usize = 2;
 /// Jacobian entries of the first (elastic) interval: θ_{t+1}, σ⁺, σ⁻ per row.
 const FIRST_RATE_NNZ: usize = 6;
-/// Jacobian entries of every later interval: −1 at knot k, +1 at knot k+1, per row.
-const RATE_NNZ: usize = 4;
 
 /// Index arithmetic of the layout above.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -391,14 +389,14 @@ fn jacobian_sparsity(model: &KnotModel, layout: MpcLayout) -> Sparsity {
         );
     }
     let slack_pairs = [[SLACK_O_PLUS, SLACK_O_MINUS], [SLACK_T_PLUS, SLACK_T_MINUS]];
-    for (which, (var, [plus, minus])) in [TH_O, TH_T].into_iter().zip(slack_pairs).enumerate() {
+    for (which, (var, [plus, minus])) in RATE_VARS.into_iter().zip(slack_pairs).enumerate() {
         let row = layout.rate_row(0, which);
         entries.push((row, layout.knot_var(0, var)));
         entries.push((row, layout.slack_var(plus)));
         entries.push((row, layout.slack_var(minus)));
     }
     for interval in 1..layout.knots {
-        for (which, var) in [TH_O, TH_T].into_iter().enumerate() {
+        for (which, var) in RATE_VARS.into_iter().enumerate() {
             let row = layout.rate_row(interval, which);
             entries.push((row, layout.knot_var(interval - 1, var)));
             entries.push((row, layout.knot_var(interval, var)));
@@ -475,11 +473,7 @@ impl Nlp for MpcNlp {
         let sigma = &x[NV * n..];
         rate_rows[0] = x[TH_O] + sigma[SLACK_O_PLUS] - sigma[SLACK_O_MINUS];
         rate_rows[1] = x[TH_T] + sigma[SLACK_T_PLUS] - sigma[SLACK_T_MINUS];
-        for (interval, out) in rate_rows.chunks_exact_mut(RATE_ROWS).enumerate().skip(1) {
-            let (a, b) = (NV * (interval - 1), NV * interval);
-            out[0] = x[b + TH_O] - x[a + TH_O];
-            out[1] = x[b + TH_T] - x[a + TH_T];
-        }
+        chain_rate_rows(knots, &mut rate_rows[RATE_ROWS..]);
         Ok(())
     }
 
@@ -494,10 +488,7 @@ impl Nlp for MpcNlp {
         self.model.chain_jacobian_values(&x[..NV * n], knot_vals);
         let (first, rest) = rate_vals.split_at_mut(FIRST_RATE_NNZ);
         first.copy_from_slice(&[1.0, 1.0, -1.0, 1.0, 1.0, -1.0]);
-        for pair in rest.chunks_exact_mut(2) {
-            pair[0] = -1.0;
-            pair[1] = 1.0;
-        }
+        chain_rate_jacobian_values(rest);
         Ok(())
     }
 

@@ -8,15 +8,13 @@
 
 use ipopt::{EvalError, Nlp, Sparsity};
 
+use crate::mechanics::chain::{
+    chain_rate_jacobian_values, chain_rate_rows, RATE_NNZ, RATE_ROWS, RATE_VARS,
+};
 use crate::mechanics::{KnotModel, NR, NV, TH_O, TH_T, U_X, U_Y};
 use crate::scenario::Scenario;
 
 use super::initial_guess::initial_guess;
-
-/// Rate rows per interval: θ_O and θ_T.
-const RATE_ROWS: usize = 2;
-/// Jacobian entries per interval: ±1 for each rate row.
-const RATE_NNZ: usize = 4;
 
 /// Weights of the objective J = Σ_{k≥1} q_O (θ_O,k − θ_O,g)² + Σ_k r ‖u_k‖².
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -222,7 +220,7 @@ impl Nlp for TrajectoryNlp {
         }
         for k in 0..self.knots - 1 {
             let row = self.first_rate_row() + RATE_ROWS * k;
-            for (j, var) in [TH_O, TH_T].into_iter().enumerate() {
+            for (j, var) in RATE_VARS.into_iter().enumerate() {
                 entries.push((row + j, NV * k + var));
                 entries.push((row + j, NV * (k + 1) + var));
             }
@@ -266,11 +264,7 @@ impl Nlp for TrajectoryNlp {
     fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
         let (knot_rows, rate_rows) = g.split_at_mut(NR * self.knots);
         self.model.chain_rows(x, knot_rows);
-        for (k, out) in rate_rows.chunks_exact_mut(RATE_ROWS).enumerate() {
-            let (a, b) = (NV * k, NV * (k + 1));
-            out[0] = x[b + TH_O] - x[a + TH_O];
-            out[1] = x[b + TH_T] - x[a + TH_T];
-        }
+        chain_rate_rows(x, rate_rows);
         Ok(())
     }
 
@@ -282,10 +276,7 @@ impl Nlp for TrajectoryNlp {
     ) -> Result<(), EvalError> {
         let (knot_vals, rate_vals) = values.split_at_mut(self.knot_nnz * self.knots);
         self.model.chain_jacobian_values(x, knot_vals);
-        for out in rate_vals.chunks_exact_mut(2) {
-            out[0] = -1.0;
-            out[1] = 1.0;
-        }
+        chain_rate_jacobian_values(rate_vals);
         Ok(())
     }
 
