@@ -149,14 +149,16 @@ pub struct SimulateArgs {
     /// Simulated time in seconds (default: the plan's duration).
     #[arg(long, value_name = "SECONDS")]
     pub duration: Option<f64>,
-    /// Wall-clock budget of each MPC solve in ms (default 400, 0.8 of the paper's 0.5 s
-    /// period). A late solve falls back to the previous solution, so on a loaded machine the
-    /// outcome depends on the load; a large budget makes runs load-independent.
+    /// A wall-clock budget of each MPC solve in ms, for real-time use (default: none).
+    /// Without it the budget is simulated (60 iterations a warm step, 200 the first), so the
+    /// outcome is the same on any machine; with it, a late solve falls back to the previous
+    /// solution and the outcome depends on the machine's speed and load.
     #[arg(long, value_name = "MS")]
     pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
-    /// Directory for sim.csv, summary.json, theta_o.svg, theta_s.svg, forces.svg.
+    /// Directory for sim.csv, summary.json, theta_o.svg, theta_s.svg, forces.svg and
+    /// timing.csv (the wall time of each controller solve, the one machine-dependent file).
     #[arg(long, value_name = "DIR", default_value = "out/sim")]
     pub out: PathBuf,
 }
@@ -271,9 +273,10 @@ pub struct Table2Args {
     /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150 (default: all).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub cells: Vec<String>,
-    /// Wall-clock budget of each MPC solve in ms (default 400, 0.8 of the paper's 0.5 s
-    /// period). A late solve falls back to the previous solution, so on a loaded machine the
-    /// outcome depends on the load; a large budget makes runs load-independent.
+    /// A wall-clock budget of each MPC solve in ms, for real-time use (default: none).
+    /// Without it the budget is simulated (60 iterations a warm step, 200 the first), so the
+    /// outcome is the same on any machine; with it, a late solve falls back to the previous
+    /// solution and the outcome depends on the machine's speed and load.
     #[arg(long, value_name = "MS")]
     pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]

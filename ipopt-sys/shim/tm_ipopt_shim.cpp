@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 #include <stdint.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <exception>
@@ -305,6 +306,29 @@ void forget(DMUMPS_STRUC_C* id) {
   }
 }
 
+// Reproducible orderings. Debian's SCOTCH 7 orders with a pool of threads, so
+// the same KKT matrix got a different ordering (and different round-off) in
+// every process; and its random generator carries state from one analysis to
+// the next, so a solve's bits depended on the solves before it. Hence one
+// SCOTCH thread (set before main, while the process has no other thread, and
+// only if the user has not chosen a number) and a re-seed before each
+// analysis. Looked up at run time: SCOTCH is MUMPS's dependency, not ours.
+__attribute__((constructor)) void single_threaded_ordering() {
+  setenv("SCOTCH_PTHREAD_NUMBER", "1", 0);
+}
+
+typedef void (*ScotchSeedFn)(long);
+typedef void (*ScotchResetFn)(void);
+
+void reset_ordering_seed() {
+  static ScotchSeedFn seed =
+      reinterpret_cast<ScotchSeedFn>(dlsym(RTLD_DEFAULT, "SCOTCH_randomSeed"));
+  static ScotchResetFn reset =
+      reinterpret_cast<ScotchResetFn>(dlsym(RTLD_DEFAULT, "SCOTCH_randomReset"));
+  if (seed != NULL) seed(1);
+  if (reset != NULL) reset();
+}
+
 bool reusable(const DMUMPS_STRUC_C* id) {
   return g_reuse_enabled && id->job == 1 && id->icntl[5] == 0 && id->irn != NULL &&
          id->jcn != NULL && (id->nz > 0 || id->nnz > 0);
@@ -328,6 +352,7 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
   }
   const MUMPS_INT job = id->job;
   if (job != 2 && job != 3) forget(id);  // init, end, or an analysis about to run
+  if (job == 1 || job == 4 || job == 6) reset_ordering_seed();
   const double started = monotonic_s();
   real(id);
   account(job, monotonic_s() - started);

@@ -43,7 +43,7 @@ pub fn with_deadline(
         if ms == 0 {
             return Err(invalid("--mpc-deadline-ms", ms, "must be ≥ 1"));
         }
-        o.mpc.deadline = std::time::Duration::from_millis(ms);
+        o.mpc.deadline = Some(std::time::Duration::from_millis(ms));
     }
     Ok(o)
 }
@@ -61,11 +61,11 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         }
         let period = 1.0 / hz;
         o.mpc.period_s = period;
-        // The budget of one solve stays below the period.
+        // A wall-clock budget, if any, stays below the period.
         o.mpc.deadline = o
             .mpc
             .deadline
-            .min(std::time::Duration::from_secs_f64(0.8 * period));
+            .map(|d| d.min(std::time::Duration::from_secs_f64(0.8 * period)));
     }
     if let Some(hz) = a.estimator_rate_hz {
         if !(hz.is_finite() && hz > 0.0 && hz <= 20.0) {

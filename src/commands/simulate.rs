@@ -120,6 +120,7 @@ fn summary(result: &TrialResult, files: &SimFiles) -> String {
         &files.theta_o_svg,
         &files.theta_s_svg,
         &files.forces_svg,
+        &files.timing_csv,
     ];
     for (i, path) in paths.iter().enumerate() {
         let _ = writeln!(

@@ -282,14 +282,14 @@ fn faults_fall_back_to_finite_commands() {
     assert_command_ok(&s, &step);
 
     // Nothing solved yet, deadline: hold the measured pose with zero feed-forward.
-    mpc.set_deadline(Duration::from_micros(1));
+    mpc.set_deadline(Some(Duration::from_micros(1))).unwrap();
     let step = mpc.step(0.0, good);
     assert_eq!(step.status, MpcStatus::DeadlineExceeded, "{step:?}");
     assert!(step.fallback && step.source == CommandSource::HoldMeasuredPose);
     assert_eq!(step.command.wrench, [0.0; 3]);
     assert_command_ok(&s, &step);
 
-    mpc.set_deadline(MpcOptions::default().deadline);
+    mpc.set_deadline(MpcOptions::default().deadline).unwrap();
     let solved = mpc.step(0.0, good);
     assert!(!solved.fallback, "{solved:?}");
     let (previous, _) = mpc.last_solution().unwrap();
@@ -297,7 +297,7 @@ fn faults_fall_back_to_finite_commands() {
     let measured = measurement_of(&s, &solved.knot.unwrap(), 0.0);
 
     // Deadline after a solution: the previous solution shifted by one knot.
-    mpc.set_deadline(Duration::from_micros(1));
+    mpc.set_deadline(Some(Duration::from_micros(1))).unwrap();
     let step = mpc.step(PERIOD_S, measured);
     assert_eq!(step.status, MpcStatus::DeadlineExceeded);
     assert_eq!(
@@ -306,15 +306,13 @@ fn faults_fall_back_to_finite_commands() {
     );
     assert_eq!(step.knot.unwrap()[..], previous[NV..2 * NV]);
     assert_command_ok(&s, &step);
-    mpc.set_deadline(MpcOptions::default().deadline);
+    mpc.set_deadline(MpcOptions::default().deadline).unwrap();
 
-    // Iteration limit: Ipopt fails; the previous solution shifted by two knots.
+    // Iteration budget: the previous solution shifted by two knots.
     mpc.set_max_iterations(1).unwrap();
     let step = mpc.step(2.0 * PERIOD_S, measured);
-    assert!(
-        matches!(step.status, MpcStatus::SolverFailed(_)),
-        "{step:?}"
-    );
+    assert_eq!(step.status, MpcStatus::IterationBudgetExceeded, "{step:?}");
+    assert_eq!(step.iterations, 1, "{step:?}");
     assert!(step.fallback);
     assert_eq!(
         step.source,
@@ -448,4 +446,51 @@ fn a_large_lag_is_cut_short_through_the_slack_unless_rho_sigma_is_large() {
         assert_eq!(step.slacks_rad[1] > 0.01, slack_used, "{step:?}");
         assert_eq!(advance > 2.0 * rate, slack_used);
     }
+}
+
+/// A solve stopped by its iteration budget leaves its last iterate as the next warm start:
+/// with a budget too small to converge in one step, the MPC keeps converging across steps
+/// (never falling back to cold starts) and its optimum is the one an unlimited solve finds.
+#[test]
+fn a_budget_stopped_solve_is_continued_warm_by_the_next_step() {
+    let (s, p) = p0_plan();
+    let start = p.knots[0];
+    let measured = measurement_of(&s, &start, 0.0);
+    let mut reference = controller(&s, &p, MpcOptions::default());
+    let converged = reference.step(0.0, measured);
+    assert!(!converged.fallback, "{converged:?}");
+
+    let mut mpc = controller(&s, &p, MpcOptions::default());
+    mpc.set_max_iterations(3).unwrap();
+    let first = mpc.step(0.0, measured);
+    assert!(
+        !first.fallback,
+        "the cold step keeps its own budget: {first:?}"
+    );
+    // A 10° jump of θ_S: far from the previous solution, more than 3 iterations away.
+    let jumped = measurement_of(&s, &start, 10f64.to_radians());
+    let mut stopped = 0;
+    let mut last = None;
+    for _ in 0..40 {
+        // Re-solves of the same time: each continues from the previous iterate.
+        let step = mpc.step(0.0, jumped);
+        assert!(step.warm_started, "{step:?}");
+        assert!(step.iterations <= 3, "{step:?}");
+        assert_command_ok(&s, &step);
+        if step.status == MpcStatus::IterationBudgetExceeded {
+            stopped += 1;
+            assert!(step.fallback);
+            continue;
+        }
+        last = Some(step);
+        break;
+    }
+    let solved = last.expect("converges within 40 steps of 3 iterations");
+    println!("{stopped} budget-stopped steps, then {solved:?}");
+    assert!(stopped >= 1, "the jump needs more than one budget");
+    assert!(matches!(solved.status, MpcStatus::Solved(_)), "{solved:?}");
+    let mut fresh = controller(&s, &p, MpcOptions::default());
+    let direct = fresh.step(0.0, jumped);
+    let (a, b) = (solved.objective.unwrap(), direct.objective.unwrap());
+    assert!((a - b).abs() <= 1e-3 * b.abs().max(1.0), "{a} vs {b}");
 }

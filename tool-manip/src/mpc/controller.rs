@@ -4,9 +4,12 @@
 //! * The first step (and any step after [`MpcController::reset`]) starts cold from the
 //!   plan's knots; later steps start warm from the previous solution shifted by the knots
 //!   elapsed (x, λ, z_L, z_U; last knot repeated).
-//! * Each solve has a wall-clock budget. A failed, late or unusable solve falls back to the
-//!   previous solution shifted; without one, the gripper holds its measured pose with no
-//!   feed-forward. A step never returns an error and never a non-finite command.
+//! * Each solve has an iteration budget (and, for real-time use, optionally a wall-clock
+//!   one). A failed, stopped or unusable solve falls back to the previous solution shifted;
+//!   without one, the gripper holds its measured pose with no feed-forward. A solve stopped
+//!   by its budget leaves its last iterate as the next step's warm start, so the solver
+//!   keeps converging across steps instead of restarting cold. A step never returns an
+//!   error and never a non-finite command.
 
 use std::time::{Duration, Instant};
 
@@ -31,6 +34,8 @@ pub enum MpcStatus {
     Solved(Status),
     /// Ipopt stopped without one.
     SolverFailed(Status),
+    /// The iteration budget ran out (the simulated compute budget).
+    IterationBudgetExceeded,
     /// The wall-clock budget ran out.
     DeadlineExceeded,
     /// A measurement field (or the time) was non-finite or out of range: no solve ran.
@@ -117,6 +122,8 @@ pub struct MpcController {
     /// Buffer of the shifted warm start (allocated once).
     warm: WarmStart,
     trajectory: Option<Trajectory>,
+    /// The last iterate of a solve stopped by its budget: the next warm start.
+    unfinished: Option<Trajectory>,
     last_measurement: Option<MpcMeasurement>,
     last_command: Option<GripperCommand>,
     regime: Option<Regime>,
@@ -158,6 +165,7 @@ impl MpcController {
             horizon,
             options,
             trajectory: None,
+            unfinished: None,
             last_measurement: None,
             last_command: None,
             regime: None,
@@ -181,6 +189,7 @@ impl MpcController {
     /// analysis are kept).
     pub fn reset(&mut self) {
         self.trajectory = None;
+        self.unfinished = None;
     }
 
     /// Scales the first-step rate bounds θ_t ± Δ of the following steps by `scale` ∈ (0, 1]
@@ -189,18 +198,23 @@ impl MpcController {
         self.nlp.set_first_rate_scale(scale)
     }
 
-    /// Changes the per-step wall-clock budget.
-    pub fn set_deadline(&mut self, deadline: Duration) {
+    /// Changes the per-step wall-clock budget (`None`: iterations only).
+    pub fn set_deadline(&mut self, deadline: Option<Duration>) -> Result<(), MpcError> {
+        if deadline.is_some_and(|d| d.is_zero()) {
+            return Err(MpcError::invalid("deadline", "must be > 0 when set"));
+        }
         self.options.deadline = deadline;
+        Ok(())
     }
 
-    /// Changes Ipopt's iteration limit.
+    /// Changes the iteration budget of warm steps (cold steps keep theirs).
     pub fn set_max_iterations(&mut self, max_iter: i32) -> Result<(), MpcError> {
         if max_iter < 1 {
             return Err(MpcError::invalid("solver.max_iter", "must be ≥ 1"));
         }
-        self.solver.set_option("max_iter", max_iter)?;
         self.options.solver.max_iter = max_iter;
+        // Re-applied with the next solve's regime.
+        self.regime = None;
         Ok(())
     }
 
@@ -247,13 +261,17 @@ impl MpcController {
             }
             self.regime = Some(regime);
         }
-        let mut control = SolveControl::new().deadline(self.options.deadline);
+        let mut control = SolveControl::new();
+        if let Some(deadline) = self.options.deadline {
+            control = control.deadline(deadline);
+        }
         if warm {
             control = control.warm_start(&self.warm);
         }
         let t0 = Instant::now();
         let result = self.solver.solve_with(&mut self.nlp, control);
         let solve_time_s = t0.elapsed().as_secs_f64();
+        self.unfinished = None;
         let (status, stats) = match result {
             Ok(solution) => {
                 let status = if self.store_solution(time_s, &solution.iterate) {
@@ -265,10 +283,18 @@ impl MpcController {
             }
             Err(SolveError::Problem(e)) => (MpcStatus::InvalidProblem(e.to_string()), None),
             Err(SolveError::Failed(f)) => {
-                let status = match f.stop_reason {
-                    Some(StopReason::Deadline) => MpcStatus::DeadlineExceeded,
-                    _ => MpcStatus::SolverFailed(f.status),
+                let status = match (f.stop_reason, f.status) {
+                    (Some(StopReason::Deadline), _) => MpcStatus::DeadlineExceeded,
+                    (_, Status::MaximumIterationsExceeded) => MpcStatus::IterationBudgetExceeded,
+                    (_, status) => MpcStatus::SolverFailed(status),
                 };
+                let stopped = matches!(
+                    status,
+                    MpcStatus::DeadlineExceeded | MpcStatus::IterationBudgetExceeded
+                );
+                if let (true, Some(it)) = (stopped, f.last_iterate.as_ref()) {
+                    self.unfinished = finite_trajectory(time_s, it, self.nlp.layout());
+                }
                 (status, Some(f.stats))
             }
         };
@@ -289,7 +315,8 @@ impl MpcController {
     /// Shifts the previous solution into the warm-start buffer; false if there is none to
     /// use (first step, after a reset, warm starts off, or older than the horizon).
     fn prepare_warm_start(&mut self, time_s: f64) -> bool {
-        let Some(previous) = self.trajectory.as_ref().filter(|_| self.options.warm_start) else {
+        let latest = self.unfinished.as_ref().or(self.trajectory.as_ref());
+        let Some(previous) = latest.filter(|_| self.options.warm_start) else {
             return false;
         };
         let shift = self.knots_since(previous.time_s, time_s);
@@ -323,8 +350,7 @@ impl MpcController {
 
     /// Keeps a finite solution as the next warm start and fallback; false if it is not.
     fn store_solution(&mut self, time_s: f64, it: &ipopt::Iterate) -> bool {
-        let parts = [&it.x, &it.lambda, &it.z_l, &it.z_u];
-        if parts.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
+        if !is_finite_iterate(it) {
             return false;
         }
         let layout = self.nlp.layout();
@@ -333,11 +359,7 @@ impl MpcController {
             time_s,
         });
         trajectory.time_s = time_s;
-        let s = &mut trajectory.solution;
-        s.x.copy_from_slice(&it.x);
-        s.lambda.copy_from_slice(&it.lambda);
-        s.z_l.copy_from_slice(&it.z_l);
-        s.z_u.copy_from_slice(&it.z_u);
+        copy_iterate(it, &mut trajectory.solution);
         true
     }
 
@@ -471,6 +493,33 @@ impl MpcController {
                 GripperCommand::hold(c.pose)
             })
     }
+}
+
+/// A copy of a finite iterate as a trajectory of `time_s`; `None` if any part is not finite.
+fn finite_trajectory(
+    time_s: f64,
+    it: &ipopt::Iterate,
+    layout: super::nlp::MpcLayout,
+) -> Option<Trajectory> {
+    if !is_finite_iterate(it) {
+        return None;
+    }
+    let mut solution = empty_warm_start(layout);
+    copy_iterate(it, &mut solution);
+    Some(Trajectory { solution, time_s })
+}
+
+fn is_finite_iterate(it: &ipopt::Iterate) -> bool {
+    [&it.x, &it.lambda, &it.z_l, &it.z_u]
+        .iter()
+        .all(|v| v.iter().all(|x| x.is_finite()))
+}
+
+fn copy_iterate(it: &ipopt::Iterate, to: &mut WarmStart) {
+    to.x.copy_from_slice(&it.x);
+    to.lambda.copy_from_slice(&it.lambda);
+    to.z_l.copy_from_slice(&it.z_l);
+    to.z_u.copy_from_slice(&it.z_u);
 }
 
 impl Attempt {

@@ -1,5 +1,5 @@
-//! MPC settings: horizon, weights, rate bounds, the per-step wall-clock budget and the Ipopt
-//! options of cold and warm solves (PERF.md; measured with `cargo bench -p tool-manip --bench
+//! MPC settings: horizon, weights, rate bounds, the per-step compute budget (iterations;
+//! optionally wall clock) and the Ipopt options of cold and warm solves (PERF.md; measured with `cargo bench -p tool-manip --bench
 //! mpc`).
 
 use std::time::Duration;
@@ -24,9 +24,13 @@ pub struct MpcOptions {
     /// MPC rate bound / reference rate bound, per second. Must exceed 1, or a lag behind a
     /// reference that ramps at its own bound can never be recovered (§2.12: 2×).
     pub rate_factor: f64,
-    /// Wall-clock budget of one solve ([`ipopt::SolveControl::deadline`]); Ipopt stops at the
-    /// first iteration that ends after it, so a step may overrun it by one iteration.
-    pub deadline: Duration,
+    /// Optional wall-clock budget of one solve ([`ipopt::SolveControl::deadline`]), for
+    /// real-time use; Ipopt stops at the first iteration that ends after it, so a step may
+    /// overrun it by one iteration. `None` (the default, and what every simulated trial
+    /// uses) leaves the iteration limits [`MpcSolverOptions::max_iter`] and
+    /// [`MpcSolverOptions::cold_max_iter`] as the only budget, so that a trial's outcome
+    /// does not depend on the machine or its load.
+    pub deadline: Option<Duration>,
     /// Warm-start every step after the first from the previous solution shifted.
     pub warm_start: bool,
     /// Δμ ≥ 0: friction margin at B. The MPC's rows I3/I4 use μ_B − Δμ instead of μ_B,
@@ -48,7 +52,7 @@ impl Default for MpcOptions {
             r: 0.01,
             slack_weight: 1e3,
             rate_factor: 2.0,
-            deadline: Duration::from_millis(400),
+            deadline: None,
             warm_start: true,
             friction_margin: 0.0,
             moment_max_nm: None,
@@ -100,6 +104,12 @@ impl MpcOptions {
         if self.solver.max_iter < 1 {
             return Err(MpcError::invalid("solver.max_iter", "must be ≥ 1"));
         }
+        if self.solver.cold_max_iter < 1 {
+            return Err(MpcError::invalid("solver.cold_max_iter", "must be ≥ 1"));
+        }
+        if self.deadline.is_some_and(|d| d.is_zero()) {
+            return Err(MpcError::invalid("deadline", "must be > 0 when set"));
+        }
         if self.solver.warm_bound_push >= 0.5 {
             return Err(MpcError::invalid("solver.warm_bound_push", "must be < 0.5"));
         }
@@ -125,10 +135,17 @@ impl MpcOptions {
 ///   condition for the reuse) and less KKT time.
 /// * `min_refinement_steps 0`: a solve is refined only when its residual asks for it; warm
 ///   steps then need 4.0 MUMPS solves instead of 7.9, same iterations.
+/// * Iteration limits as the compute budget: 60 for a warm step, 200 for a cold one (the
+///   robot waits for the first solve). The paper re-plans at 2 Hz; a warm iteration costs
+///   2.3 ms on a nominal step and up to 8 ms after a disturbance (inertia corrections) on
+///   the reference 2-core machine, so 60 iterations are what a 0.4-0.5 s slot holds there.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MpcSolverOptions {
     pub tol: f64,
+    /// Iteration budget of a warm step (Ipopt's `max_iter`).
     pub max_iter: i32,
+    /// Iteration budget of a cold step: the first, or one after a reset.
+    pub cold_max_iter: i32,
     /// `monotone` or `adaptive` (never Mehrotra: it fails on this nonconvex NLP, PERF.md).
     pub mu_strategy: &'static str,
     /// MUMPS ICNTL(7): 0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 5 METIS, 6 QAMD.
@@ -152,7 +169,8 @@ impl Default for MpcSolverOptions {
     fn default() -> Self {
         Self {
             tol: 1e-6,
-            max_iter: 200,
+            max_iter: 60,
+            cold_max_iter: 200,
             mu_strategy: "monotone",
             mumps_pivot_order: 3,
             cold_mu_init: 0.1,
@@ -180,7 +198,6 @@ impl MpcSolverOptions {
             solver.set_option(name, value).map_err(MpcError::from)
         };
         set(solver, "tol", self.tol.into())?;
-        set(solver, "max_iter", self.max_iter.into())?;
         set(solver, "mu_strategy", self.mu_strategy.into())?;
         set(solver, "mumps_pivot_order", self.mumps_pivot_order.into())?;
         // Value-independent analysis: the condition for skipping it on re-optimisation.
@@ -213,12 +230,12 @@ impl MpcSolverOptions {
 
     /// The options that differ between a cold and a warm solve.
     pub(crate) fn apply_regime(&self, solver: &mut Solver, regime: Regime) -> Result<(), MpcError> {
-        let mu_init = match regime {
-            Regime::Cold => self.cold_mu_init,
-            Regime::Warm => self.warm_mu_init,
+        let (mu_init, max_iter) = match regime {
+            Regime::Cold => (self.cold_mu_init, self.cold_max_iter),
+            Regime::Warm => (self.warm_mu_init, self.max_iter),
         };
-        solver
-            .set_option("mu_init", mu_init)
-            .map_err(MpcError::from)
+        solver.set_option("mu_init", mu_init)?;
+        solver.set_option("max_iter", max_iter)?;
+        Ok(())
     }
 }

@@ -27,6 +27,8 @@ pub use plan_files::{
 };
 pub use plan_plot::plan_figure;
 pub use png::svg_to_png;
-pub use sim_files::{sim_csv, write_sim_files, SimFiles, SIM_CSV_HEADER};
+pub use sim_files::{
+    sim_csv, timing_csv, write_sim_files, SimFiles, SIM_CSV_HEADER, TIMING_CSV_HEADER,
+};
 pub use svg::{Figure, Panel, Series};
 pub use ticks::Axis;

@@ -50,7 +50,6 @@ struct PlanRecord<'a> {
     tracking_cost: f64,
     force_cost: f64,
     iterations: usize,
-    solve_time_s: f64,
     max_equality_residual: f64,
     max_inequality_violation: f64,
     /// Knots in the plan (task.knots + 1).
@@ -59,7 +58,8 @@ struct PlanRecord<'a> {
 }
 
 /// `plan.json`: the resolved scenario (every key explicit, so the run can be repeated from it
-/// alone) and the solve summary, pretty-printed.
+/// alone) and the solve summary, pretty-printed. No wall-clock time: the same scenario gives
+/// the same bytes on any machine (the solve time is printed, not stored).
 pub fn plan_json(plan: &Plan, scenario: &Scenario) -> String {
     let record = PlanRecord {
         tool_manip_version: env!("CARGO_PKG_VERSION"),
@@ -69,7 +69,6 @@ pub fn plan_json(plan: &Plan, scenario: &Scenario) -> String {
         tracking_cost: plan.tracking_cost,
         force_cost: plan.force_cost,
         iterations: plan.iterations,
-        solve_time_s: plan.solve_time_s,
         max_equality_residual: plan.max_equality_residual,
         max_inequality_violation: plan.max_inequality_violation,
         knots: plan.knots.len(),

@@ -18,7 +18,11 @@ pub const SIM_CSV_HEADER: &str =
     "t_s,theta_o_ref_rad,theta_o_rad,theta_o_est_rad,theta_o_est_std_rad,\
 theta_s_rad,theta_s_meas_rad,theta_g_rad,theta_g_ref_rad,f_a_normal_n,f_a_tangential_n,mode_a,\
 f_b_normal_n,f_b_tangential_n,mode_b,grasp_moment_nm,grasp_slipping,pivot_x_m,slip_flag,failure,\
-ctrl_iterations,ctrl_solve_time_s,ctrl_status,ctrl_fallback";
+ctrl_iterations,ctrl_status,ctrl_fallback";
+
+/// `timing.csv`: the wall time of each controller solve, the one output that depends on the
+/// machine (everything else is the same bytes for the same inputs and seed).
+pub const TIMING_CSV_HEADER: &str = "t_s,ctrl_iterations,ctrl_solve_time_s";
 
 /// Plots use every n-th row (0.2 s at the default 0.05 s step).
 const PLOT_STRIDE: usize = 4;
@@ -29,6 +33,7 @@ pub struct SimFiles {
     pub theta_o_svg: PathBuf,
     pub theta_s_svg: PathBuf,
     pub forces_svg: PathBuf,
+    pub timing_csv: PathBuf,
 }
 
 pub fn sim_csv(rows: &[TrialRow]) -> String {
@@ -38,16 +43,27 @@ pub fn sim_csv(rows: &[TrialRow]) -> String {
     for r in rows {
         let _ = writeln!(
             out,
-            "{:.3},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{:.6e},{:.6e},{},{:.6e},{},{:.6e},{},{},{},{},{},{}",
+            "{:.3},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{:.6e},{:.6e},{},{:.6e},{},{:.6e},{},{},{},{},{}",
             r.t_s, r.theta_o_ref_rad, r.theta_o_rad, r.theta_o_est_rad, r.theta_o_est_std_rad,
             r.theta_s_rad, r.theta_s_meas_rad, r.theta_g_rad, r.theta_g_ref_rad,
             r.f_a_normal_n, r.f_a_tangential_n, r.mode_a, r.f_b_normal_n, r.f_b_tangential_n, r.mode_b,
             r.grasp_moment_nm, r.grasp_slipping, r.pivot_x_m, r.slip_flag, r.failure,
             r.ctrl_iterations.map_or(String::new(), |i| i.to_string()),
-            r.ctrl_solve_time_s.map_or(String::new(), |t| format!("{t:.6e}")),
             r.ctrl_status,
             r.ctrl_fallback
         );
+    }
+    out
+}
+
+/// A row per controller solve: its time, iterations and wall time.
+pub fn timing_csv(rows: &[TrialRow]) -> String {
+    let mut out = String::from(TIMING_CSV_HEADER);
+    out.push('\n');
+    for r in rows {
+        if let (Some(i), Some(t)) = (r.ctrl_iterations, r.ctrl_solve_time_s) {
+            let _ = writeln!(out, "{:.3},{i},{t:.6e}", r.t_s);
+        }
     }
     out
 }
@@ -183,6 +199,7 @@ pub fn write_sim_files(
         theta_o_svg: dir.join("theta_o.svg"),
         theta_s_svg: dir.join("theta_s.svg"),
         forces_svg: dir.join("forces.svg"),
+        timing_csv: dir.join("timing.csv"),
     };
     write_file(&files.csv, &sim_csv(&result.rows))?;
     write_file(
@@ -192,5 +209,6 @@ pub fn write_sim_files(
     write_file(&files.theta_o_svg, &theta_o_figure(&result.rows).to_svg())?;
     write_file(&files.theta_s_svg, &theta_s_figure(&result.rows).to_svg())?;
     write_file(&files.forces_svg, &forces_figure(&result.rows).to_svg())?;
+    write_file(&files.timing_csv, &timing_csv(&result.rows))?;
     Ok(files)
 }

@@ -170,9 +170,14 @@ impl ClosedLoopOptions {
             }
         }
         parts.push(format!(
-            "estimator every {:.2} s; solve budget {} ms",
+            "estimator every {:.2} s; solve budget {} iterations ({} cold){}",
             self.estimator_period_s,
-            m.deadline.as_millis()
+            m.solver.max_iter,
+            m.solver.cold_max_iter,
+            m.deadline.map_or(String::new(), |d| format!(
+                ", {} ms wall clock",
+                d.as_millis()
+            ))
         ));
         parts.join("; ")
     }
@@ -196,7 +201,7 @@ impl ClosedLoopOptions {
 /// The robust variant's MPC grasp-moment bound as a fraction of the nominal m_max.
 pub const ROBUST_MOMENT_FRACTION: f64 = 0.5;
 
-/// The least budget of the first, cold MPC solve.
+/// The least wall-clock budget of the first, cold MPC solve (when a deadline is set).
 pub const FIRST_SOLVE_BUDGET: std::time::Duration = std::time::Duration::from_millis(400);
 
 pub struct ClosedLoopController {
@@ -261,10 +266,11 @@ impl ClosedLoopController {
         let steady = options.mpc.deadline;
         let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)
             .map_err(|e| e.to_string())?;
-        let steady_deadline = (steady < FIRST_SOLVE_BUDGET).then(|| {
-            mpc.set_deadline(FIRST_SOLVE_BUDGET);
-            steady
-        });
+        let steady_deadline = steady.filter(|&d| d < FIRST_SOLVE_BUDGET);
+        if steady_deadline.is_some() {
+            mpc.set_deadline(Some(FIRST_SOLVE_BUDGET))
+                .map_err(|e| e.to_string())?;
+        }
         Ok(Self {
             steady_deadline,
             rate_t_rad: mpc.nlp().rate_bounds_rad()[1],
@@ -427,6 +433,7 @@ fn status_text(status: &MpcStatus) -> String {
         MpcStatus::Solved(s) => s.to_string(),
         MpcStatus::SolverFailed(s) => format!("failed: {s}"),
         MpcStatus::DeadlineExceeded => "deadline".to_owned(),
+        MpcStatus::IterationBudgetExceeded => "iteration budget".to_owned(),
         MpcStatus::InvalidMeasurement(field) => format!("invalid measurement: {field}"),
         MpcStatus::InvalidProblem(e) => format!("invalid problem: {e}"),
     }
@@ -450,7 +457,8 @@ impl Controller for ClosedLoopController {
                 }
                 let step = self.mpc.step(time_s, m);
                 if let Some(d) = self.steady_deadline.take() {
-                    self.mpc.set_deadline(d);
+                    // Validated with the options.
+                    let _ = self.mpc.set_deadline(Some(d));
                 }
                 self.last = Some(SolveRecord {
                     iterations: step.iterations,
