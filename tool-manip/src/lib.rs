@@ -7,6 +7,7 @@
 
 pub mod estimator;
 pub mod experiments;
+pub mod horizon;
 pub mod mechanics;
 pub mod mpc;
 pub mod params;

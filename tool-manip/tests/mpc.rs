@@ -313,6 +313,14 @@ fn faults_fall_back_to_finite_commands() {
     let step = mpc.step(2.0 * PERIOD_S, measured);
     assert_eq!(step.status, MpcStatus::IterationBudgetExceeded, "{step:?}");
     assert_eq!(step.iterations, 1, "{step:?}");
+    // One iteration from a shifted start leaves rows violated, and they are named.
+    assert!(
+        step.worst_rows
+            .iter()
+            .all(|r| r.row.contains(" at knot ") || r.row.starts_with("rate of")),
+        "{:?}",
+        step.worst_rows
+    );
     assert!(step.fallback);
     assert_eq!(
         step.source,
@@ -480,6 +488,14 @@ fn a_budget_stopped_solve_is_continued_warm_by_the_next_step() {
         if step.status == MpcStatus::IterationBudgetExceeded {
             stopped += 1;
             assert!(step.fallback);
+            if stopped == 1 {
+                println!("worst rows after 3 iterations: {:?}", step.worst_rows);
+                let names_a_row = |r: &tool_manip::horizon::RowViolation| {
+                    r.row.contains(" at knot ") || r.row.starts_with("rate of")
+                };
+                assert!(!step.worst_rows.is_empty());
+                assert!(step.worst_rows.iter().all(names_a_row));
+            }
             continue;
         }
         last = Some(step);

@@ -15,6 +15,7 @@ use std::time::{Duration, Instant};
 
 use ipopt::{SolveControl, SolveError, SolveStats, Solver, Status, StopReason, WarmStart};
 
+use crate::horizon::{worst_rows, RowViolation};
 use crate::mechanics::NV;
 use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
@@ -85,6 +86,9 @@ pub struct MpcStep {
     pub slacks_rad: [f64; SLACKS],
     /// Ipopt's statistics (iterations, timings, MUMPS analyses run and reused).
     pub stats: Option<SolveStats>,
+    /// After a failed or stopped solve: the rows its last iterate violates most, named
+    /// ("I3 tool friction +x_T at B at knot 4"), worst first.
+    pub worst_rows: Vec<RowViolation>,
 }
 
 impl MpcStep {
@@ -93,6 +97,9 @@ impl MpcStep {
         self.stats.as_ref().map_or(0, |s| s.mumps_analyses_reused)
     }
 }
+
+/// Violated rows named in a failed step.
+const WORST_ROWS: usize = 3;
 
 /// The last accepted solution and the time of its step.
 struct Trajectory {
@@ -106,6 +113,7 @@ struct Attempt {
     warm_started: bool,
     solve_time_s: f64,
     stats: Option<SolveStats>,
+    worst_rows: Vec<RowViolation>,
 }
 
 pub struct MpcController {
@@ -272,6 +280,7 @@ impl MpcController {
         let result = self.solver.solve_with(&mut self.nlp, control);
         let solve_time_s = t0.elapsed().as_secs_f64();
         self.unfinished = None;
+        let mut worst = Vec::new();
         let (status, stats) = match result {
             Ok(solution) => {
                 let status = if self.store_solution(time_s, &solution.iterate) {
@@ -292,8 +301,11 @@ impl MpcController {
                     status,
                     MpcStatus::DeadlineExceeded | MpcStatus::IterationBudgetExceeded
                 );
-                if let (true, Some(it)) = (stopped, f.last_iterate.as_ref()) {
-                    self.unfinished = finite_trajectory(time_s, it, self.nlp.layout());
+                if let Some(it) = f.last_iterate.as_ref() {
+                    worst = worst_rows(self.nlp.horizon_mut(), &it.x, WORST_ROWS);
+                    if stopped {
+                        self.unfinished = finite_trajectory(time_s, it, self.nlp.layout());
+                    }
                 }
                 (status, Some(f.stats))
             }
@@ -303,6 +315,7 @@ impl MpcController {
             warm_started: warm,
             solve_time_s,
             stats,
+            worst_rows: worst,
         }
     }
 
@@ -403,6 +416,7 @@ impl MpcController {
             knot: Some(knot),
             slacks_rad,
             stats: attempt.stats.clone(),
+            worst_rows: Vec::new(),
         })
     }
 
@@ -463,6 +477,7 @@ impl MpcController {
             knot,
             slacks_rad: [0.0; SLACKS],
             stats: attempt.stats,
+            worst_rows: attempt.worst_rows,
         }
     }
 
@@ -529,6 +544,7 @@ impl Attempt {
             warm_started: false,
             solve_time_s: 0.0,
             stats: None,
+            worst_rows: Vec::new(),
         }
     }
 }

@@ -94,7 +94,7 @@ mod tests {
 
     #[test]
     fn shift_moves_knots_and_rows_and_repeats_the_last() {
-        let layout = MpcLayout { knots: 4 };
+        let layout = MpcLayout::elastic(4);
         let src = numbered(layout);
         let mut dst = empty_warm_start(layout);
         shift_primal_dual(&src, 1, layout, 10.0, &mut dst);
@@ -116,7 +116,7 @@ mod tests {
 
     #[test]
     fn shift_beyond_the_horizon_repeats_the_last_knot_everywhere() {
-        let layout = MpcLayout { knots: 3 };
+        let layout = MpcLayout::elastic(3);
         let src = numbered(layout);
         let mut dst = vec![f64::NAN; layout.num_variables()];
         shift_primal(&src.x, 7, layout, &mut dst);

@@ -3,9 +3,11 @@
 use std::fmt;
 use std::time::Duration;
 
-use ipopt::{Nlp, SolveError, SolveStats, Solver, Status};
+use ipopt::{SolveError, SolveStats, Solver, Status};
 use serde::Serialize;
 
+pub use crate::horizon::RowViolation;
+use crate::horizon::{residuals, worst_rows as worst_horizon_rows};
 use crate::mechanics::{goal_screen, start_screen, KnotLimits, Violation, NV};
 use crate::scenario::{Scenario, ScenarioError};
 
@@ -30,13 +32,6 @@ pub struct Plan {
     pub max_inequality_violation: f64,
     #[serde(skip)]
     pub stats: SolveStats,
-}
-
-/// A row of the last iterate that violates its bounds.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RowViolation {
-    pub row: String,
-    pub violation: f64,
 }
 
 #[derive(Debug)]
@@ -175,10 +170,9 @@ fn build_plan(
     stats: SolveStats,
     knot_period_s: f64,
 ) -> Plan {
-    let (eq, ineq) = residuals(nlp, x);
-    let cost = *nlp.cost();
-    let tracking = cost.tracking(x);
-    let force = cost.force(x);
+    let (eq, ineq) = residuals(nlp.horizon_mut(), x);
+    let cost = nlp.cost_parts(x);
+    let (tracking, force) = (cost.tracking, cost.force);
     Plan {
         knots: x
             .chunks_exact(NV)
@@ -197,55 +191,7 @@ fn build_plan(
     }
 }
 
-/// Per-row violation max(g_l − g, g − g_u, 0) of `x`, evaluated here.
-fn row_violations(nlp: &mut TrajectoryNlp, x: &[f64]) -> Vec<f64> {
-    let mut g = vec![0.0; nlp.num_constraints()];
-    if nlp.constraints(x, true, &mut g).is_err() {
-        return vec![f64::INFINITY; g.len()];
-    }
-    let (lo, up) = nlp.row_bounds();
-    g.iter()
-        .zip(lo.iter().zip(up))
-        .map(|(&v, (&l, &u))| {
-            if v.is_nan() {
-                f64::INFINITY
-            } else {
-                (l - v).max(v - u).max(0.0)
-            }
-        })
-        .collect()
-}
-
-/// (max equality residual, max inequality or bound violation).
-fn residuals(nlp: &mut TrajectoryNlp, x: &[f64]) -> (f64, f64) {
-    let viol = row_violations(nlp, x);
-    let (lo, up) = nlp.row_bounds();
-    let (mut eq, mut ineq) = (0.0f64, 0.0f64);
-    for (i, v) in viol.iter().enumerate() {
-        if lo[i] == up[i] {
-            eq = eq.max(*v);
-        } else {
-            ineq = ineq.max(*v);
-        }
-    }
-    let (xl, xu) = nlp.variable_bounds_ref();
-    for (i, &v) in x.iter().enumerate() {
-        ineq = ineq.max((xl[i] - v).max(v - xu[i]).max(0.0));
-    }
-    (eq, ineq)
-}
-
 /// The `count` most violated rows of `x`, named.
 pub fn worst_rows(nlp: &mut TrajectoryNlp, x: &[f64], count: usize) -> Vec<RowViolation> {
-    let viol = row_violations(nlp, x);
-    let mut order: Vec<usize> = (0..viol.len()).filter(|&i| viol[i] > 1e-6).collect();
-    order.sort_by(|&a, &b| viol[b].total_cmp(&viol[a]));
-    order
-        .into_iter()
-        .take(count)
-        .map(|i| RowViolation {
-            row: nlp.row_name(i),
-            violation: viol[i],
-        })
-        .collect()
+    worst_horizon_rows(nlp.horizon_mut(), x, count)
 }
