@@ -4,10 +4,14 @@
 #include <dlfcn.h>
 #include <stdint.h>
 
+#include <cstdarg>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <exception>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "dmumps_c.h"
@@ -15,6 +19,7 @@
 #include "IpIpoptApplication.hpp"
 #include "IpIpoptCalculatedQuantities.hpp"
 #include "IpIpoptData.hpp"
+#include "IpJournalist.hpp"
 #include "IpOrigIpoptNLP.hpp"
 #include "IpSolveStatistics.hpp"
 #include "IpTNLP.hpp"
@@ -28,6 +33,7 @@ using Ipopt::IpoptCalculatedQuantities;
 using Ipopt::IpoptData;
 using Ipopt::IpoptNLP;
 using Ipopt::IsValid;
+using Ipopt::Journal;
 using Ipopt::OrigIpoptNLP;
 using Ipopt::SmartPtr;
 using Ipopt::SolverReturn;
@@ -47,6 +53,26 @@ void copy_or_zero(Number* dst, const Number* src, Index len) {
     std::memset(dst, 0, sizeof(Number) * static_cast<size_t>(len));
   }
 }
+
+// Keeps Ipopt's error messages (J_ERROR and above) so that the Rust layer can
+// return them instead of Ipopt printing them.
+class CaptureJournal : public Journal {
+ public:
+  std::string text;
+  CaptureJournal() : Journal("tm_capture", Ipopt::J_ERROR) {}
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) {
+    text += str;
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
+                  va_list ap) {
+    char buffer[1024];
+    vsnprintf(buffer, sizeof buffer, format, ap);
+    text += buffer;
+  }
+  void FlushBufferImpl() {}
+};
 
 // Forwards every TNLP call to the C callbacks of the current TmProblem.
 class ShimTnlp : public TNLP {
@@ -183,9 +209,29 @@ class ShimTnlp : public TNLP {
 
 Number wall(const TimedTask& task) { return task.TotalWallclockTime(); }
 
+// Ipopt creates its SolveStatistics only when the algorithm returns normally;
+// after an exception (invalid number, evaluation error) the counts come from
+// the iterate data and the NLP instead, and the infeasibilities are unknown.
+void read_fallback_statistics(IpoptApplication& app, TmSolveOutput* out) {
+  const Number unknown = std::numeric_limits<Number>::quiet_NaN();
+  out->dual_inf = out->constr_viol = out->complementarity = out->kkt_error = unknown;
+  SmartPtr<IpoptData> data = app.IpoptDataObject();
+  if (IsValid(data)) out->iterations = data->iter_count();
+  SmartPtr<IpoptNLP> nlp = app.IpoptNLPObject();
+  OrigIpoptNLP* orig = dynamic_cast<OrigIpoptNLP*>(GetRawPtr(nlp));
+  if (orig == NULL) return;
+  out->n_obj_evals = orig->f_evals();
+  out->n_grad_evals = orig->grad_f_evals();
+  out->n_con_evals = orig->c_evals() + orig->d_evals();
+  out->n_jac_evals = orig->jac_c_evals() + orig->jac_d_evals();
+  out->n_hess_evals = orig->h_evals();
+}
+
 void read_statistics(IpoptApplication& app, TmSolveOutput* out) {
   SmartPtr<SolveStatistics> stats = app.Statistics();
-  if (IsValid(stats)) {
+  if (!IsValid(stats)) {
+    read_fallback_statistics(app, out);
+  } else {
     out->iterations = stats->IterationCount();
     out->cpu_time_s = stats->TotalCpuTime();
     out->wall_time_s = stats->TotalWallclockTime();
@@ -374,8 +420,22 @@ extern "C" void tm_mumps_analysis_counts(long* performed, long* reused) {
 struct TmIpoptApp {
   SmartPtr<IpoptApplication> app;
   SmartPtr<ShimTnlp> tnlp;
+  SmartPtr<CaptureJournal> capture;
   bool initialized = false;
 };
+
+namespace {
+
+// Starts capturing Ipopt's messages for one call. The console journal is
+// silenced: Ipopt resets it from print_level at the start of every solve.
+void begin_capture(TmIpoptApp* app, bool silence_console) {
+  app->capture->text.clear();
+  if (!silence_console) return;
+  SmartPtr<Journal> console = app->app->Jnlst()->GetJournal("console");
+  if (IsValid(console)) console->SetAllPrintLevels(Ipopt::J_NONE);
+}
+
+}  // namespace
 
 extern "C" {
 
@@ -384,6 +444,8 @@ TmIpoptApp* tm_app_create(void) {
     TmIpoptApp* handle = new TmIpoptApp();
     handle->app = new IpoptApplication();
     handle->tnlp = new ShimTnlp();
+    handle->capture = new CaptureJournal();
+    handle->app->Jnlst()->AddJournal(GetRawPtr(handle->capture));
     return handle;
   } catch (...) {
     return NULL;
@@ -400,6 +462,7 @@ void tm_app_free(TmIpoptApp* app) {
 Bool tm_app_set_str(TmIpoptApp* app, const char* name, const char* value) {
   try {
     app->initialized = false;
+    begin_capture(app, true);
     return app->app->Options()->SetStringValue(name, value) ? 1 : 0;
   } catch (...) {
     return 0;
@@ -409,6 +472,7 @@ Bool tm_app_set_str(TmIpoptApp* app, const char* name, const char* value) {
 Bool tm_app_set_num(TmIpoptApp* app, const char* name, Number value) {
   try {
     app->initialized = false;
+    begin_capture(app, true);
     return app->app->Options()->SetNumericValue(name, value) ? 1 : 0;
   } catch (...) {
     return 0;
@@ -418,6 +482,7 @@ Bool tm_app_set_num(TmIpoptApp* app, const char* name, Number value) {
 Bool tm_app_set_int(TmIpoptApp* app, const char* name, Int value) {
   try {
     app->initialized = false;
+    begin_capture(app, true);
     return app->app->Options()->SetIntegerValue(name, value) ? 1 : 0;
   } catch (...) {
     return 0;
@@ -429,6 +494,7 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
   try {
     out->finalized = 0;
     out->reoptimized = 0;
+    begin_capture(app, false);
     app->tnlp->problem = problem;
     app->tnlp->out = out;
     // Initialize re-reads print level and output file; an empty file name
@@ -467,6 +533,27 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
   } catch (...) {
     out->status = static_cast<Int>(Ipopt::NonIpopt_Exception_Thrown);
     return out->status;
+  }
+}
+
+const char* tm_app_message(const TmIpoptApp* app) { return app->capture->text.c_str(); }
+
+Int tm_app_option_type(TmIpoptApp* app, const char* name) {
+  try {
+    SmartPtr<const Ipopt::RegisteredOption> option = app->app->RegOptions()->GetOption(name);
+    if (!IsValid(option)) return 0;
+    switch (option->Type()) {
+      case Ipopt::OT_Number:
+        return 1;
+      case Ipopt::OT_Integer:
+        return 2;
+      case Ipopt::OT_String:
+        return 3;
+      default:
+        return 0;
+    }
+  } catch (...) {
+    return 0;
   }
 }
 

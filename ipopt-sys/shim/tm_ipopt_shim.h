@@ -66,7 +66,7 @@ typedef struct TmSolveOutput {
   Number dual_inf;
   Number constr_viol;
   Number complementarity;
-  Number kkt_error;
+  Number kkt_error;   /* NaN (with the three above) when Ipopt kept no statistics */
   Index n_obj_evals, n_grad_evals, n_con_evals, n_jac_evals, n_hess_evals;
   /* Ipopt's timers (wall clock, seconds). */
   Number t_overall_s;
@@ -90,10 +90,18 @@ typedef struct TmSolveOutput {
 TmIpoptApp* tm_app_create(void);
 void tm_app_free(TmIpoptApp* app);
 
-/* Each returns 1 if Ipopt accepted the option (name, type and range). */
+/* Each returns 1 if Ipopt accepted the option (name, type and range). Ipopt's
+ * reason for a rejection is kept for tm_app_message, not printed. */
 Bool tm_app_set_str(TmIpoptApp* app, const char* name, const char* value);
 Bool tm_app_set_num(TmIpoptApp* app, const char* name, Number value);
 Bool tm_app_set_int(TmIpoptApp* app, const char* name, Int value);
+
+/* Ipopt's error messages (J_ERROR) from the last set or solve call; valid
+ * until the next call on this app. Empty when there were none. */
+const char* tm_app_message(const TmIpoptApp* app);
+
+/* Registered type of an option: 1 number, 2 integer, 3 string, 0 unknown name. */
+Int tm_app_option_type(TmIpoptApp* app, const char* name);
 
 /* Solve. With reoptimize = 1 the previous structure (n, m, patterns) must be
  * identical; the shim then calls ReOptimizeTNLP with

@@ -211,6 +211,9 @@ pub(crate) unsafe extern "C" fn intermediate<P: Nlp + ?Sized>(
     ud: UserDataPtr,
 ) -> Bool {
     let ctx = context::<P>(ud);
+    // An accepted iterate means Ipopt recovered from any earlier evaluation
+    // error (it backtracked), so that error is not why the solve ends.
+    ctx.eval_error = None;
     if let Some(reason) = ctx.should_stop() {
         ctx.stop_reason = Some(reason);
         return 0;

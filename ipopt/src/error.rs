@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use crate::solution::{Iterate, SolveStats};
+use crate::solution::{Iterate, SolveStats, WarmStart};
 use crate::status::Status;
 
 /// Problem data rejected before it reaches Ipopt.
@@ -128,8 +128,12 @@ pub enum SolveError {
 pub struct FailedSolve {
     pub status: Status,
     pub stop_reason: Option<StopReason>,
-    /// The last callback error, if a callback returned one.
+    /// The callback error Ipopt did not recover from: one after which no
+    /// iteration was accepted. Errors Ipopt backtracked from are not kept.
     pub eval_error: Option<EvalError>,
+    /// Ipopt's own error message for this solve (e.g. an option it could
+    /// not use), captured instead of printed.
+    pub message: Option<String>,
     /// Where Ipopt stopped, if it got that far.
     pub last_iterate: Option<Iterate>,
     pub stats: SolveStats,
@@ -154,6 +158,17 @@ impl SolveError {
             SolveError::Failed(f) => Some(f),
         }
     }
+    /// Where Ipopt stopped, if it got that far.
+    pub fn last_iterate(&self) -> Option<&Iterate> {
+        self.failed().and_then(|f| f.last_iterate.as_ref())
+    }
+}
+
+impl FailedSolve {
+    /// The last iterate as a warm start for another attempt.
+    pub fn warm_start(&self) -> Option<WarmStart> {
+        self.last_iterate.as_ref().map(Iterate::warm_start)
+    }
 }
 
 impl From<ProblemError> for SolveError {
@@ -174,7 +189,11 @@ impl fmt::Display for SolveError {
                 if let Some(e) = &fail.eval_error {
                     write!(f, "; {e}")?;
                 }
-                write!(f, " after {} iterations", fail.stats.iterations)
+                write!(f, " after {} iterations", fail.stats.iterations)?;
+                if let Some(m) = &fail.message {
+                    write!(f, " (Ipopt: {m})")?;
+                }
+                Ok(())
             }
         }
     }

@@ -2,10 +2,11 @@
 //!
 //! - [`Nlp`]: the problem trait (dims, bounds, validated [`Sparsity`],
 //!   f, ∇f, g, Jacobian and Hessian values).
-//! - [`Solver`]: a persistent application with typed options; re-solves of an
-//!   unchanged structure go through `ReOptimizeTNLP` and skip MUMPS's
-//!   symbolic analysis. Warm starts, observers, deadlines and stop tokens via
-//!   [`SolveControl`].
+//! - [`Solver`]: a persistent application with typed options; a re-solve goes
+//!   through `ReOptimizeTNLP` (skipping MUMPS's symbolic analysis) only when
+//!   the re-solve rule proves Ipopt sees the same structure, else it starts
+//!   fresh ([`SolveStats::fresh_reason`] says why). Warm starts, observers,
+//!   deadlines and stop tokens via [`SolveControl`].
 //! - Everything is validated before Ipopt runs; panics in callbacks are
 //!   caught and resumed after Ipopt returns; one process-wide re-entrant lock
 //!   serialises Ipopt (Debian's MUMPS is not thread-safe).
@@ -13,6 +14,7 @@
 //!   entries outside the pattern) and Hessian; [`derivative_test`]: Ipopt's
 //!   own checker with its verdict parsed.
 
+mod availability;
 mod callbacks;
 pub mod derivative_test;
 mod error;
@@ -25,6 +27,7 @@ mod solution;
 mod solver;
 mod sparsity;
 mod status;
+mod structure;
 pub mod test_problems;
 mod validate;
 
@@ -32,7 +35,8 @@ pub use error::{EvalError, FailedSolve, ProblemError, SolveError, StopReason};
 pub use nlp::{Nlp, Scaling};
 pub use observer::{Control, Iteration, StopToken};
 pub use options::{OptionError, OptionValue};
-pub use solution::{EvalCounts, Iterate, Solution, SolveStats, Timings, WarmStart};
+pub use solution::{EvalCounts, Iterate, OptionOverride, Solution, SolveStats, Timings, WarmStart};
 pub use solver::{set_mumps_analysis_reuse, SolveControl, Solver};
 pub use sparsity::Sparsity;
 pub use status::Status;
+pub use structure::FreshReason;

@@ -2,7 +2,9 @@
 
 use std::time::Duration;
 
+use crate::options::OptionValue;
 use crate::status::Status;
+use crate::structure::FreshReason;
 
 /// Primal-dual point: x, g(x), constraint multipliers λ and bound
 /// multipliers z_L, z_U (Ipopt's sign convention).
@@ -55,6 +57,18 @@ pub struct EvalCounts {
     pub hessian: usize,
 }
 
+/// A user option a solve did not use as set, what it used and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OptionOverride {
+    pub name: String,
+    pub requested: OptionValue,
+    pub used: OptionValue,
+    pub reason: &'static str,
+}
+
+/// Statistics of one solve. After an abnormal end (invalid number, evaluation
+/// error) Ipopt keeps no statistics: the iteration and evaluation counts are
+/// then read from its iterate data and the four infeasibilities are NaN.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SolveStats {
     pub iterations: usize,
@@ -69,6 +83,10 @@ pub struct SolveStats {
     pub timings: Timings,
     /// True if the solve reused the previous structure (`ReOptimizeTNLP`).
     pub reoptimized: bool,
+    /// Why the solve built a fresh structure; `None` exactly when `reoptimized`.
+    pub fresh_reason: Option<FreshReason>,
+    /// Options this solve could not use as the user set them.
+    pub overridden_options: Vec<OptionOverride>,
     /// MUMPS analyses (ordering + symbolic factorisation) run in this solve,
     /// and analyses skipped because the structure was unchanged.
     pub mumps_analyses: usize,
@@ -94,13 +112,36 @@ impl Solution {
     pub fn objective(&self) -> f64 {
         self.iterate.objective
     }
+    /// g(x) at the solution.
+    pub fn constraints(&self) -> &[f64] {
+        &self.iterate.g
+    }
+    /// Constraint multipliers λ.
+    pub fn lambda(&self) -> &[f64] {
+        &self.iterate.lambda
+    }
+    /// Lower-bound multipliers z_L (≥ 0).
+    pub fn z_l(&self) -> &[f64] {
+        &self.iterate.z_l
+    }
+    /// Upper-bound multipliers z_U (≥ 0).
+    pub fn z_u(&self) -> &[f64] {
+        &self.iterate.z_u
+    }
     /// The primal-dual point as a warm start for a similar problem.
     pub fn warm_start(&self) -> WarmStart {
+        self.iterate.warm_start()
+    }
+}
+
+impl Iterate {
+    /// This point as a warm start (e.g. a failed run's last iterate).
+    pub fn warm_start(&self) -> WarmStart {
         WarmStart {
-            x: self.iterate.x.clone(),
-            lambda: self.iterate.lambda.clone(),
-            z_l: self.iterate.z_l.clone(),
-            z_u: self.iterate.z_u.clone(),
+            x: self.x.clone(),
+            lambda: self.lambda.clone(),
+            z_l: self.z_l.clone(),
+            z_u: self.z_u.clone(),
         }
     }
 }

@@ -1,21 +1,25 @@
 //! The solver: one persistent Ipopt application, options, and solves that
-//! re-use the previous structure (`ReOptimizeTNLP`) when it is unchanged.
+//! re-use the previous structure (`ReOptimizeTNLP`) when the re-solve rule
+//! (`structure.rs`) proves Ipopt would see the same problem.
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 use std::panic::resume_unwind;
 use std::time::{Duration, Instant};
 
 use ipopt_sys as sys;
 
+use crate::availability;
 use crate::callbacks::{self, Context, Observer};
 use crate::error::{FailedSolve, ProblemError, SolveError};
 use crate::lock::lock_ipopt;
 use crate::nlp::Nlp;
 use crate::observer::{Control, Iteration, StopToken};
-use crate::options::{OptionError, OptionValue};
-use crate::solution::{seconds, EvalCounts, Iterate, Solution, SolveStats, Timings, WarmStart};
-use crate::sparsity::Sparsity;
+use crate::options::{OptionError, OptionType, OptionValue};
+use crate::solution::{
+    seconds, EvalCounts, Iterate, OptionOverride, Solution, SolveStats, Timings, WarmStart,
+};
 use crate::status::Status;
+use crate::structure::{FreshReason, Settings, Structure};
 use crate::validate::{self, ProblemData};
 
 /// Per-solve controls: warm start, deadline, stop token, observer.
@@ -52,21 +56,28 @@ impl<'a> SolveControl<'a> {
         self
     }
     /// Never re-use the previous structure (forces a full `OptimizeTNLP`).
+    /// Not needed for correctness: the re-solve rule (see [`Solver`]) already
+    /// builds a fresh structure whenever re-use could change the answer.
     pub fn fresh_structure(mut self) -> Self {
         self.fresh_structure = true;
         self
     }
 }
 
-#[derive(PartialEq)]
-struct Structure {
-    n: usize,
-    m: usize,
-    jac: Sparsity,
-    hess: Option<Sparsity>,
-}
-
 /// A persistent Ipopt application. Options persist across solves.
+///
+/// **Re-solve rule.** A solve re-optimises the previous structure
+/// (`ReOptimizeTNLP`, keeping MUMPS's analysis) only when Ipopt would see the
+/// same problem structure: same n, m and sparsity patterns; the same
+/// finite/infinite side of every variable and row bound; the same fixed
+/// variables (x_l = x_u) and equality rows (g_l = g_u); the same NLP scaling
+/// (user values, or gradient-based factors at the start point); and no change
+/// in any option outside a short list that Ipopt re-reads on every solve
+/// (tolerances, `max_iter`, `mu_init`, warm-start pushes, refinement steps,
+/// print level). Anything else gets a fresh structure (`OptimizeTNLP`),
+/// automatically; [`SolveStats::reoptimized`] and
+/// [`SolveStats::fresh_reason`] say which happened and why. Bound *values*,
+/// the start point and the functions may change freely between re-solves.
 ///
 /// Every call into Ipopt holds the process-wide Ipopt lock, so solvers may
 /// live on different threads; their solves run one at a time.
@@ -86,6 +97,15 @@ unsafe impl Send for Solver {}
 impl Solver {
     /// A solver with `sb=yes`, `print_level=0` and no options file.
     pub fn new() -> Result<Self, ProblemError> {
+        let mut solver = Self::bare()?;
+        solver
+            .set_option("print_level", 0)
+            .map_err(|_| ProblemError::CreateFailed)?;
+        Ok(solver)
+    }
+
+    /// The application with `sb` and no options file, nothing else.
+    pub(crate) fn bare() -> Result<Self, ProblemError> {
         let app = {
             let _lock = lock_ipopt();
             // SAFETY: plain constructor call.
@@ -102,46 +122,66 @@ impl Solver {
         };
         for (name, value) in [("sb", "yes"), ("option_file_name", "")] {
             solver
-                .set_option(name, value)
+                .apply_option(name, &value.into())
                 .map_err(|_| ProblemError::CreateFailed)?;
+            solver.options.push((name.to_owned(), value.into()));
         }
-        solver
-            .set_option("print_level", 0)
-            .map_err(|_| ProblemError::CreateFailed)?;
         Ok(solver)
     }
 
-    /// Sets an option now; Ipopt checks its name, type and range.
+    /// Sets an option now. Ipopt checks its name, type and range; an integer
+    /// for a number option (or a whole float for an integer one) is converted.
+    /// Options the solver manages per solve, options 3.11 lacks and linear
+    /// solvers this build cannot load are refused with the reason.
     pub fn set_option(
         &mut self,
         name: &str,
         value: impl Into<OptionValue>,
     ) -> Result<(), OptionError> {
         let value = value.into();
-        self.apply_option(name, &value)?;
+        let ty = self.option_type(name);
+        if let Some(e) = OptionError::precheck(name, &value, ty) {
+            return Err(e);
+        }
+        let value = value.coerced(ty);
+        if let Some(reason) = availability::refusal(name, &value) {
+            return Err(OptionError::new(name, &value, reason));
+        }
+        self.apply_option(name, &value)
+            .map_err(|message| OptionError::rejected(name, &value, ty, &message))?;
         self.internal.retain(|&(n, _)| n != name);
         self.options.retain(|(n, _)| n != name);
         self.options.push((name.to_owned(), value));
         Ok(())
     }
 
-    /// The options set so far, in order.
+    /// The options set so far, in order, as Ipopt received them (after
+    /// conversion). A solve that could not use one as set reports it in
+    /// [`SolveStats::overridden_options`].
     pub fn options(&self) -> &[(String, OptionValue)] {
         &self.options
     }
 
-    fn apply_option(&mut self, name: &str, value: &OptionValue) -> Result<(), OptionError> {
-        let reject = || OptionError::rejected(name, value);
-        let c_name = CString::new(name).map_err(|_| reject())?;
+    fn option_type(&self, name: &str) -> OptionType {
+        let Ok(c_name) = CString::new(name) else {
+            return OptionType::Unknown;
+        };
+        let _lock = lock_ipopt();
+        // SAFETY: app is valid; the name is NUL-terminated and lives for the call.
+        OptionType::from_code(unsafe { sys::tm_app_option_type(self.app, c_name.as_ptr()) })
+    }
+
+    /// Passes one option to Ipopt; on rejection returns Ipopt's message.
+    pub(crate) fn apply_option(&mut self, name: &str, value: &OptionValue) -> Result<(), String> {
+        let c_name = CString::new(name).map_err(|_| String::new())?;
         let _lock = lock_ipopt();
         // SAFETY: app is valid; strings are NUL-terminated and live for the call.
         let ok = unsafe {
             match value {
                 OptionValue::Str(s) => {
-                    let c_val = CString::new(s.as_str()).map_err(|_| reject())?;
+                    let c_val = CString::new(s.as_str()).map_err(|_| String::new())?;
                     sys::tm_app_set_str(self.app, c_name.as_ptr(), c_val.as_ptr())
                 }
-                OptionValue::Num(x) if !x.is_finite() => 0,
                 OptionValue::Num(x) => sys::tm_app_set_num(self.app, c_name.as_ptr(), *x),
                 OptionValue::Int(i) => sys::tm_app_set_int(self.app, c_name.as_ptr(), *i),
             }
@@ -149,15 +189,30 @@ impl Solver {
         if ok != 0 {
             Ok(())
         } else {
-            Err(reject())
+            Err(self.message())
         }
     }
 
+    /// What Ipopt reported (at error level) during the last set or solve.
+    fn message(&self) -> String {
+        // SAFETY: the shim returns a NUL-terminated string owned by the app,
+        // valid until the next call on it; it is copied at once.
+        unsafe { CStr::from_ptr(sys::tm_app_message(self.app)) }
+            .to_string_lossy()
+            .trim()
+            .to_owned()
+    }
+
     /// Sets an option the solver itself manages; these names are known good.
-    fn set_internal(&mut self, name: &str, value: &str) {
+    fn set_internal(&mut self, name: &'static str, value: &'static str) {
+        if self.internal.contains(&(name, value)) {
+            return;
+        }
         let v = OptionValue::from(value);
         self.apply_option(name, &v)
-            .unwrap_or_else(|e| panic!("internal option: {e}"));
+            .unwrap_or_else(|e| panic!("internal option {name}: {e}"));
+        self.internal.retain(|&(n, _)| n != name);
+        self.internal.push((name, value));
     }
 
     fn user_option(&self, name: &str) -> Option<&OptionValue> {
@@ -168,8 +223,9 @@ impl Solver {
         self.solve_with(nlp, SolveControl::new())
     }
 
-    /// Validates the problem, then solves it under the Ipopt lock. A panic
-    /// in a callback is resumed here, after Ipopt has returned.
+    /// Validates the problem, then solves it under the Ipopt lock, re-using
+    /// the previous structure when the re-solve rule allows (see [`Solver`]).
+    /// A panic in a callback is resumed here, after Ipopt has returned.
     pub fn solve_with<P: Nlp + ?Sized>(
         &mut self,
         nlp: &mut P,
@@ -179,20 +235,34 @@ impl Solver {
         if let Some(w) = control.warm_start {
             validate::check_warm_start(w, data.n, data.m)?;
         }
-        let structure = Structure {
-            n: data.n,
-            m: data.m,
-            jac: data.jac.clone(),
-            hess: data.hess.clone(),
-        };
-        let reoptimize = !control.fresh_structure && self.previous.as_ref() == Some(&structure);
         let _lock = lock_ipopt();
-        self.configure(&data, control.warm_start.is_some());
-        let (outcome, panic) = self.run(nlp, &data, control, reoptimize);
-        self.previous = match (&panic, outcome.status.algorithm_ran()) {
-            (None, true) => Some(structure),
-            _ => None,
+        let (hessian, overridden) = self.hessian_mode(&data);
+        let x0 = control.warm_start.map_or(&data.x0, |w| &w.x);
+        let settings = Settings {
+            options: &self.options,
+            hessian,
         };
+        let structure = Structure::of(nlp, &data, x0, &settings);
+        let fresh_reason = match (&self.previous, control.fresh_structure) {
+            (_, true) => Some(FreshReason::Requested),
+            (None, false) => Some(FreshReason::NoPrevious),
+            (Some(previous), false) => structure.differs_from(previous),
+        };
+        self.set_internal("hessian_approximation", hessian);
+        let warm = if control.warm_start.is_some() {
+            "yes"
+        } else {
+            "no"
+        };
+        self.set_internal("warm_start_init_point", warm);
+        let (mut outcome, panic) = self.run(nlp, &data, control, fresh_reason.is_none());
+        outcome.stats.overridden_options = overridden;
+        self.previous = match (&panic, outcome.status.algorithm_ran(), &fresh_reason) {
+            (Some(_), _, _) | (None, false, _) => None,
+            (None, true, Some(_)) => Some(structure),
+            (None, true, None) => self.previous.take(),
+        };
+        outcome.stats.fresh_reason = fresh_reason;
         drop(_lock);
         if let Some(payload) = panic {
             resume_unwind(payload);
@@ -200,16 +270,23 @@ impl Solver {
         outcome.into_result()
     }
 
-    fn configure(&mut self, data: &ProblemData, warm: bool) {
-        let user_lbfgs =
-            self.user_option("hessian_approximation") == Some(&OptionValue::from("limited-memory"));
-        let hessian = if data.hess.is_none() || user_lbfgs {
-            "limited-memory"
-        } else {
-            "exact"
-        };
-        self.set_internal("hessian_approximation", hessian);
-        self.set_internal("warm_start_init_point", if warm { "yes" } else { "no" });
+    /// The Hessian mode of this solve, and the user's setting if it could not
+    /// be honoured (an exact Hessian asked for a problem without one).
+    fn hessian_mode(&self, data: &ProblemData) -> (&'static str, Vec<OptionOverride>) {
+        let user = self.user_option("hessian_approximation");
+        if user == Some(&OptionValue::from("limited-memory")) {
+            return ("limited-memory", Vec::new());
+        }
+        if data.hess.is_some() {
+            return ("exact", Vec::new());
+        }
+        let overridden = user.map(|requested| OptionOverride {
+            name: "hessian_approximation".into(),
+            requested: requested.clone(),
+            used: "limited-memory".into(),
+            reason: "the problem has no Hessian (hessian_sparsity is None)",
+        });
+        ("limited-memory", overridden.into_iter().collect())
     }
 
     fn run<P: Nlp + ?Sized>(
@@ -239,10 +316,13 @@ impl Solver {
         // SAFETY: every pointer in `problem` and `out` refers to data that
         // outlives the call; lengths were validated against n, m and nnz.
         let code = unsafe { sys::tm_app_solve(self.app, &problem, reoptimize as i32, &mut out) };
+        let status = Status::from_code(code);
+        let message = self.message();
         let outcome = Outcome {
-            status: Status::from_code(code),
+            status,
             stop_reason: ctx.stop_reason,
             eval_error: ctx.eval_error.take(),
+            message: (!status.is_success() && !message.is_empty()).then_some(message),
             stats: stats(&out, ctx.callback_time),
             iterate: (out.finalized != 0).then(|| buffers.into_iterate(out.objective)),
         };
@@ -388,6 +468,8 @@ fn stats(out: &sys::TmSolveOutput, callback_time: Duration) -> SolveStats {
             mumps_solve: seconds(out.t_mumps_solve_s),
         },
         reoptimized: out.reoptimized != 0,
+        fresh_reason: None,
+        overridden_options: Vec::new(),
         mumps_analyses: count(out.mumps_analyses),
         mumps_analyses_reused: count(out.mumps_analyses_reused),
         mumps_factorizations: count(out.mumps_factorizations),
@@ -399,6 +481,7 @@ struct Outcome {
     status: Status,
     stop_reason: Option<crate::error::StopReason>,
     eval_error: Option<crate::error::EvalError>,
+    message: Option<String>,
     stats: SolveStats,
     iterate: Option<Iterate>,
 }
@@ -415,6 +498,7 @@ impl Outcome {
                 status: self.status,
                 stop_reason: self.stop_reason,
                 eval_error: self.eval_error,
+                message: self.message,
                 last_iterate,
                 stats: self.stats,
             }))),

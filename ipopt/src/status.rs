@@ -57,6 +57,35 @@ impl Status {
         }
     }
 
+    /// Ipopt's `ApplicationReturnStatus` code (the inverse of [`Status::from_code`]).
+    pub fn code(self) -> i32 {
+        use Status::*;
+        match self {
+            SolveSucceeded => sys::ApplicationReturnStatus_Solve_Succeeded,
+            SolvedToAcceptableLevel => sys::ApplicationReturnStatus_Solved_To_Acceptable_Level,
+            InfeasibleProblemDetected => sys::ApplicationReturnStatus_Infeasible_Problem_Detected,
+            SearchDirectionBecomesTooSmall => {
+                sys::ApplicationReturnStatus_Search_Direction_Becomes_Too_Small
+            }
+            DivergingIterates => sys::ApplicationReturnStatus_Diverging_Iterates,
+            UserRequestedStop => sys::ApplicationReturnStatus_User_Requested_Stop,
+            FeasiblePointFound => sys::ApplicationReturnStatus_Feasible_Point_Found,
+            MaximumIterationsExceeded => sys::ApplicationReturnStatus_Maximum_Iterations_Exceeded,
+            RestorationFailed => sys::ApplicationReturnStatus_Restoration_Failed,
+            ErrorInStepComputation => sys::ApplicationReturnStatus_Error_In_Step_Computation,
+            MaximumCpuTimeExceeded => sys::ApplicationReturnStatus_Maximum_CpuTime_Exceeded,
+            NotEnoughDegreesOfFreedom => sys::ApplicationReturnStatus_Not_Enough_Degrees_Of_Freedom,
+            InvalidProblemDefinition => sys::ApplicationReturnStatus_Invalid_Problem_Definition,
+            InvalidOption => sys::ApplicationReturnStatus_Invalid_Option,
+            InvalidNumberDetected => sys::ApplicationReturnStatus_Invalid_Number_Detected,
+            UnrecoverableException => sys::ApplicationReturnStatus_Unrecoverable_Exception,
+            NonIpoptExceptionThrown => sys::ApplicationReturnStatus_NonIpopt_Exception_Thrown,
+            InsufficientMemory => sys::ApplicationReturnStatus_Insufficient_Memory,
+            InternalError => sys::ApplicationReturnStatus_Internal_Error,
+            Unknown(code) => code,
+        }
+    }
+
     /// True when the returned point is an optimum (to the requested or the
     /// acceptable tolerance), or a feasible point of a square problem.
     pub fn is_success(self) -> bool {
@@ -104,12 +133,12 @@ mod tests {
         for code in [
             0, 1, 2, 3, 4, 5, 6, -1, -2, -3, -4, -10, -11, -12, -13, -100, -101, -102, -199,
         ] {
-            assert!(
-                !matches!(Status::from_code(code), Status::Unknown(_)),
-                "{code}"
-            );
+            let status = Status::from_code(code);
+            assert!(!matches!(status, Status::Unknown(_)), "{code}");
+            assert_eq!(status.code(), code);
         }
         assert_eq!(Status::from_code(42), Status::Unknown(42));
+        assert_eq!(Status::Unknown(42).code(), 42);
         assert!(Status::SolveSucceeded.is_success());
         assert!(!Status::InfeasibleProblemDetected.is_success());
     }

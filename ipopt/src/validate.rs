@@ -32,22 +32,27 @@ pub(crate) fn collect<P: Nlp + ?Sized>(nlp: &P) -> Result<ProblemData, ProblemEr
     if n > i32::MAX as usize || m > i32::MAX as usize {
         return Err(ProblemError::TooLarge { what: "problem" });
     }
-    // Unwritten entries stay NaN and are reported, never passed on.
-    let (mut x_l, mut x_u) = (vec![f64::NAN; n], vec![f64::NAN; n]);
-    nlp.variable_bounds(&mut x_l, &mut x_u);
-    let (mut g_l, mut g_u) = (vec![f64::NAN; m], vec![f64::NAN; m]);
-    nlp.constraint_bounds(&mut g_l, &mut g_u);
-    let mut x0 = vec![f64::NAN; n];
-    nlp.initial_point(&mut x0);
-    check_bounds("variable bounds", &mut x_l, &mut x_u)?;
-    check_bounds("constraint bounds", &mut g_l, &mut g_u)?;
-    check_finite("initial point", &x0)?;
+    // The patterns carry their own dimensions: a wrong n or m shows here first.
     let jac = nlp.jacobian_sparsity();
     check_shape("jacobian sparsity", &jac, m, n)?;
     let hess = nlp.hessian_sparsity();
     if let Some(h) = &hess {
         check_shape("hessian sparsity", h, n, n)?;
     }
+    let unwritten_nan = f64::from_bits(UNWRITTEN_BITS);
+    // Unwritten entries keep a marked NaN and are reported, never passed on.
+    let (mut x_l, mut x_u) = (vec![unwritten_nan; n], vec![unwritten_nan; n]);
+    nlp.variable_bounds(&mut x_l, &mut x_u);
+    let (mut g_l, mut g_u) = (vec![unwritten_nan; m], vec![unwritten_nan; m]);
+    nlp.constraint_bounds(&mut g_l, &mut g_u);
+    let mut x0 = vec![unwritten_nan; n];
+    nlp.initial_point(&mut x0);
+    check_written("variable bounds", &[&x_l, &x_u])?;
+    check_written("constraint bounds", &[&g_l, &g_u])?;
+    check_written("initial point", &[&x0])?;
+    check_bounds("variable bounds", &mut x_l, &mut x_u)?;
+    check_bounds("constraint bounds", &mut g_l, &mut g_u)?;
+    check_finite("initial point", &x0)?;
     let scaling = nlp.scaling();
     if let Some(s) = &scaling {
         check_scaling(s, n, m)?;
@@ -63,6 +68,33 @@ pub(crate) fn collect<P: Nlp + ?Sized>(nlp: &P) -> Result<ProblemData, ProblemEr
         jac,
         hess,
         scaling,
+    })
+}
+
+/// A NaN with a payload no arithmetic produces: marks entries a callback
+/// did not write (a NaN the callback wrote is reported as not finite).
+const UNWRITTEN_BITS: u64 = 0x7ff8_0000_dead_beef;
+
+fn unwritten(v: f64) -> bool {
+    v.to_bits() == UNWRITTEN_BITS
+}
+
+/// A callback that wrote a prefix of its arrays and left the rest untouched
+/// was written for a smaller dimension than declared: a length error. (One
+/// that wrote nothing is reported as a non-finite entry 0.)
+fn check_written(what: &str, arrays: &[&[f64]]) -> Result<(), ProblemError> {
+    let len = arrays.first().map_or(0, |a| a.len());
+    let written = (0..len)
+        .rev()
+        .find(|&i| arrays.iter().any(|a| !unwritten(a[i])))
+        .map_or(0, |i| i + 1);
+    if written == len || written == 0 {
+        return Ok(());
+    }
+    Err(ProblemError::Length {
+        what: format!("{what} written by the problem (declared dimension)"),
+        expected: len,
+        actual: written,
     })
 }
 
