@@ -5,9 +5,10 @@ use std::fs;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::nlp::Nlp;
+use crate::nlp::{Nlp, Scaling};
 use crate::solver::Solver;
-use crate::{OptionError, SolveError};
+use crate::sparsity::Sparsity;
+use crate::{EvalError, OptionError, OptionValue, ProblemError, SolveError};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Order {
@@ -61,40 +62,162 @@ fn temp_path() -> PathBuf {
 }
 
 /// Checks the derivatives at the problem's initial point with a fresh solver
-/// (`max_iter = 0`, so no optimisation step is taken).
+/// (`max_iter = 0`, so no optimisation step is taken). See [`DerivativeTest`]
+/// for other points and extra options.
 pub fn run<P: Nlp + ?Sized>(
     nlp: &mut P,
     order: Order,
     tolerance: f64,
 ) -> Result<DerivativeTestReport, DerivativeTestError> {
-    let path = temp_path();
-    let mut solver = Solver::new().map_err(|e| DerivativeTestError::Solve(e.into()))?;
-    let test = match order {
-        Order::First => "first-order",
-        Order::Second => "second-order",
-    };
-    let settings: [(&str, crate::OptionValue); 6] = [
-        ("derivative_test", test.into()),
-        ("derivative_test_tol", tolerance.into()),
-        ("derivative_test_print_all", "no".into()),
-        ("max_iter", 0.into()),
-        ("output_file", path.display().to_string().into()),
-        ("file_print_level", 5.into()),
-    ];
-    for (name, value) in settings {
-        solver
-            .set_option(name, value)
-            .map_err(DerivativeTestError::Option)?;
+    DerivativeTest::new(order, tolerance).run(nlp)
+}
+
+/// Ipopt's derivative checker with options (e.g. `point_perturbation_radius`,
+/// `derivative_test_perturbation`) and at chosen points.
+#[derive(Clone, Debug)]
+pub struct DerivativeTest {
+    order: Order,
+    tolerance: f64,
+    options: Vec<(String, OptionValue)>,
+}
+
+impl DerivativeTest {
+    pub fn new(order: Order, tolerance: f64) -> Self {
+        Self {
+            order,
+            tolerance,
+            options: Vec::new(),
+        }
     }
-    // max_iter = 0 ends in MaximumIterationsExceeded: expected here.
-    match solver.solve(nlp) {
-        Ok(_) | Err(SolveError::Failed(_)) => {}
-        Err(e) => return Err(DerivativeTestError::Solve(e)),
+
+    /// An extra Ipopt option for the checking solve (checked when it runs).
+    pub fn option(mut self, name: &str, value: impl Into<OptionValue>) -> Self {
+        self.options.push((name.to_owned(), value.into()));
+        self
     }
-    drop(solver); // closes the output file
-    let text = fs::read_to_string(&path).map_err(DerivativeTestError::Io);
-    let _ = fs::remove_file(&path);
-    Ok(parse(&text?))
+
+    /// Checks at the problem's initial point.
+    pub fn run<P: Nlp + ?Sized>(
+        &self,
+        nlp: &mut P,
+    ) -> Result<DerivativeTestReport, DerivativeTestError> {
+        self.check(nlp)
+    }
+
+    /// Checks at each point of `points` (one report per point, in order).
+    pub fn run_at<P: Nlp + ?Sized>(
+        &self,
+        nlp: &mut P,
+        points: &[Vec<f64>],
+    ) -> Result<Vec<DerivativeTestReport>, DerivativeTestError> {
+        let n = nlp.num_variables();
+        let mut reports = Vec::with_capacity(points.len());
+        for x in points {
+            if x.len() != n {
+                let e = ProblemError::Length {
+                    what: "derivative test point".into(),
+                    expected: n,
+                    actual: x.len(),
+                };
+                return Err(DerivativeTestError::Solve(e.into()));
+            }
+            reports.push(self.check(&mut AtPoint {
+                inner: &mut *nlp,
+                x,
+            })?);
+        }
+        Ok(reports)
+    }
+
+    fn check<P: Nlp + ?Sized>(
+        &self,
+        nlp: &mut P,
+    ) -> Result<DerivativeTestReport, DerivativeTestError> {
+        let path = temp_path();
+        let mut solver = Solver::new().map_err(|e| DerivativeTestError::Solve(e.into()))?;
+        let test = match self.order {
+            Order::First => "first-order",
+            Order::Second => "second-order",
+        };
+        let settings: [(&str, OptionValue); 6] = [
+            ("derivative_test", test.into()),
+            ("derivative_test_tol", self.tolerance.into()),
+            ("derivative_test_print_all", "no".into()),
+            ("max_iter", 0.into()),
+            ("output_file", path.display().to_string().into()),
+            ("file_print_level", 5.into()),
+        ];
+        let extra = self.options.iter().map(|(n, v)| (n.as_str(), v.clone()));
+        for (name, value) in settings.into_iter().chain(extra) {
+            solver
+                .set_option(name, value)
+                .map_err(DerivativeTestError::Option)?;
+        }
+        // max_iter = 0 ends in MaximumIterationsExceeded: expected here.
+        match solver.solve(nlp) {
+            Ok(_) | Err(SolveError::Failed(_)) => {}
+            Err(e) => return Err(DerivativeTestError::Solve(e)),
+        }
+        drop(solver); // closes the output file
+        let text = fs::read_to_string(&path).map_err(DerivativeTestError::Io);
+        let _ = fs::remove_file(&path);
+        Ok(parse(&text?))
+    }
+}
+
+/// A problem whose initial point is `x` (Ipopt checks at the initial point).
+struct AtPoint<'a, P: ?Sized> {
+    inner: &'a mut P,
+    x: &'a [f64],
+}
+
+impl<P: Nlp + ?Sized> Nlp for AtPoint<'_, P> {
+    fn num_variables(&self) -> usize {
+        self.inner.num_variables()
+    }
+    fn num_constraints(&self) -> usize {
+        self.inner.num_constraints()
+    }
+    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        self.inner.variable_bounds(lower, upper)
+    }
+    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        self.inner.constraint_bounds(lower, upper)
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.x)
+    }
+    fn jacobian_sparsity(&self) -> Sparsity {
+        self.inner.jacobian_sparsity()
+    }
+    fn hessian_sparsity(&self) -> Option<Sparsity> {
+        self.inner.hessian_sparsity()
+    }
+    fn scaling(&self) -> Option<Scaling> {
+        self.inner.scaling()
+    }
+    fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, EvalError> {
+        self.inner.objective(x, new_x)
+    }
+    fn gradient(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.gradient(x, new_x, g)
+    }
+    fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.constraints(x, new_x, g)
+    }
+    fn jacobian_values(&mut self, x: &[f64], new_x: bool, v: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.jacobian_values(x, new_x, v)
+    }
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        new_x: bool,
+        s: f64,
+        l: &[f64],
+        v: &mut [f64],
+    ) -> Result<(), EvalError> {
+        self.inner.hessian_values(x, new_x, s, l, v)
+    }
 }
 
 fn parse(text: &str) -> DerivativeTestReport {
