@@ -259,7 +259,7 @@ impl Solver {
         outcome.stats.overridden_options = overridden;
         self.previous = match (&panic, outcome.status.algorithm_ran(), &fresh_reason) {
             (Some(_), _, _) | (None, false, _) => None,
-            (None, true, Some(_)) => Some(structure),
+            (None, true, Some(_)) => Some(structure).filter(Structure::reusable),
             (None, true, None) => self.previous.take(),
         };
         outcome.stats.fresh_reason = fresh_reason;

@@ -164,6 +164,20 @@ impl Structure {
         }
     }
 
+    /// False when Ipopt solved it without building an algorithm (every
+    /// variable fixed and removed): there is nothing to re-optimise then.
+    pub(crate) fn reusable(&self) -> bool {
+        let removed = self.option_text("fixed_variable_treatment") != Some("make_constraint");
+        !(removed && self.variables.iter().all(|v| *v == BoundKind::Equal))
+    }
+
+    fn option_text(&self, name: &str) -> Option<&str> {
+        self.options.iter().find_map(|(n, v)| match v {
+            OptionValue::Str(s) if n == name => Some(s.as_str()),
+            _ => None,
+        })
+    }
+
     /// `None` if a re-optimisation of `previous` solves `self`, otherwise the
     /// first difference found.
     pub(crate) fn differs_from(&self, previous: &Structure) -> Option<FreshReason> {

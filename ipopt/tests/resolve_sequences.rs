@@ -282,3 +282,29 @@ fn a_changed_scaling_is_a_fresh_structure() {
     let changed = s.solve(&mut steep(1.0, Some(0.5)));
     assert_eq!(stats(&changed).fresh_reason, Some(FreshReason::Scaling));
 }
+
+/// Every variable fixed: Ipopt 3.11 answers without building an algorithm, so a
+/// re-optimisation afterwards threw (found by `resolve_property.rs`).
+#[test]
+fn after_an_all_fixed_problem_the_next_solve_is_fresh() {
+    use ipopt::test_problems::Hs021;
+    let mut all_fixed = Rebound::new(Hs021);
+    all_fixed.x_l = vec![Some(2.0), Some(0.0)];
+    all_fixed.x_u = vec![Some(2.0), Some(0.0)];
+    let mut s = solver(&[]);
+    let first = s.solve(&mut all_fixed).unwrap();
+    assert_eq!(first.x(), &[2.0, 0.0]);
+    for _ in 0..2 {
+        let again = s.solve(&mut all_fixed);
+        assert_eq!(stats(&again).fresh_reason, Some(FreshReason::NoPrevious));
+        assert_eq!(
+            fingerprint(&again),
+            fingerprint(&solver(&[]).solve(&mut all_fixed))
+        );
+    }
+    let free = s.solve(&mut Hs021);
+    assert_eq!(
+        fingerprint(&free),
+        fingerprint(&solver(&[]).solve(&mut Hs021))
+    );
+}
