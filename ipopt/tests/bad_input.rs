@@ -271,3 +271,58 @@ fn bad_warm_starts() {
         .solve_with(&mut p, SolveControl::new().warm_start(&good))
         .is_ok());
 }
+
+/// One variable declared too many. Its patterns (built for 4 columns) say so
+/// first; with patterns sized for 5, the bounds written for 4 do.
+#[test]
+fn one_variable_too_many_is_a_length_error() {
+    let e = problem_error(Broken {
+        n: Some(5),
+        ..Default::default()
+    });
+    assert!(
+        matches!(&e, ProblemError::Length { expected: 5, actual: 4, what } if what.contains("jacobian")),
+        "{e}"
+    );
+
+    /// Patterns for n = 5, bounds and start point still written for 4.
+    struct Wide {
+        inner: Hs071,
+    }
+    impl Nlp for Wide {
+        forward_to_inner!(inner: objective, gradient, constraints, jacobian_values, hessian_values);
+        fn num_variables(&self) -> usize {
+            5
+        }
+        fn num_constraints(&self) -> usize {
+            2
+        }
+        fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+            self.inner.variable_bounds(&mut l[..4], &mut u[..4])
+        }
+        fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) {
+            self.inner.constraint_bounds(l, u)
+        }
+        fn initial_point(&self, x: &mut [f64]) {
+            self.inner.initial_point(&mut x[..4])
+        }
+        fn jacobian_sparsity(&self) -> Sparsity {
+            let entries: Vec<_> = (0..8).map(|k| (k / 4, k % 4)).collect();
+            Sparsity::new(2, 5, &entries).unwrap()
+        }
+        fn hessian_sparsity(&self) -> Option<Sparsity> {
+            Sparsity::lower_triangular(5, &[(0, 0)]).ok()
+        }
+    }
+    let mut solver = Solver::new().unwrap();
+    let e = match solver.solve(&mut Wide {
+        inner: Hs071::default(),
+    }) {
+        Err(SolveError::Problem(e)) => e,
+        other => panic!("expected a problem error, got {other:?}"),
+    };
+    assert!(
+        matches!(&e, ProblemError::Length { expected: 5, actual: 4, what } if what.contains("variable bounds")),
+        "{e}"
+    );
+}

@@ -191,3 +191,71 @@ fn observer_panic_and_stop() {
     assert_ne!(seen[1], seen[0]);
     assert_next_solve_works(&mut solver);
 }
+
+/// Ipopt keeps no statistics after an evaluation exception; the count comes
+/// from its iterate data and matches what the observer saw.
+#[test]
+fn iterations_are_counted_after_an_invalid_number() {
+    let mut seen = Vec::new();
+    let mut obs = |it: &ipopt::Iteration<'_>| {
+        seen.push(it.iteration);
+        Control::Continue
+    };
+    let mut p = Faulty::new(Where::Hess, How::Nan, 4);
+    let err = Solver::new()
+        .unwrap()
+        .solve_with(&mut p, SolveControl::new().observer(&mut obs))
+        .unwrap_err();
+    assert_eq!(
+        err.status(),
+        Some(ipopt::Status::InvalidNumberDetected),
+        "{err}"
+    );
+    let failed = err.failed().unwrap();
+    let last = *seen.last().unwrap();
+    assert!(last >= 2, "{seen:?}");
+    assert_eq!(failed.stats.iterations, last, "{seen:?}");
+    assert!(failed.stats.evaluations.hessian >= 4, "{:?}", failed.stats);
+    assert!(failed.eval_error.is_some(), "{err}");
+    assert!(
+        err.to_string()
+            .contains(&format!("after {last} iterations")),
+        "{err}"
+    );
+}
+
+/// One objective evaluation fails (Ipopt backtracks) and the problem later
+/// proves infeasible: the failure is not reported as the cause.
+#[test]
+fn an_error_ipopt_recovered_from_is_not_attached_to_a_later_failure() {
+    use ipopt::test_problems::Infeasible;
+    struct OnceBad {
+        inner: Infeasible,
+        calls: usize,
+    }
+    impl Nlp for OnceBad {
+        forward_to_inner!(inner: num_variables, num_constraints, variable_bounds,
+            constraint_bounds, initial_point, jacobian_sparsity, hessian_sparsity,
+            gradient, constraints, jacobian_values, hessian_values);
+        fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, EvalError> {
+            self.calls += 1;
+            if self.calls == 3 {
+                return Ok(f64::NAN);
+            }
+            self.inner.objective(x, n)
+        }
+    }
+    let mut p = OnceBad {
+        inner: Infeasible,
+        calls: 0,
+    };
+    let err = Solver::new().unwrap().solve(&mut p).unwrap_err();
+    assert!(p.calls > 3, "the bad evaluation happened");
+    assert_eq!(
+        err.status(),
+        Some(ipopt::Status::InfeasibleProblemDetected),
+        "{err}"
+    );
+    assert_eq!(err.failed().unwrap().eval_error, None, "{err}");
+    assert!(!err.to_string().contains("evaluation failed"), "{err}");
+}

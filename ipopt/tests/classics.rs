@@ -148,3 +148,26 @@ fn statistics_are_reported() {
     assert!(t.mumps_factorization > std::time::Duration::ZERO, "{t:?}");
     assert!(inside <= st.wall_time, "{t:?} vs {:?}", st.wall_time);
 }
+
+#[test]
+fn a_failed_runs_last_iterate_warm_starts_the_next_attempt() {
+    let mut s = solver();
+    s.set_option("max_iter", 4).unwrap();
+    let err = s.solve(&mut Hs071::default()).unwrap_err();
+    assert_eq!(err.status(), Some(Status::MaximumIterationsExceeded));
+    let ws = err
+        .failed()
+        .unwrap()
+        .warm_start()
+        .expect("Ipopt got that far");
+    assert_eq!(err.last_iterate().unwrap().x, ws.x);
+    s.set_option("max_iter", 100).unwrap();
+    let sol = s
+        .solve_with(&mut Hs071::default(), SolveControl::new().warm_start(&ws))
+        .unwrap();
+    assert_close(sol.objective(), Hs071::OPTIMUM, 1e-7);
+    // The multipliers are on the solution: x1 = 1 sits on its lower bound.
+    assert!(sol.z_l()[0] > 1.0 && sol.z_u().iter().all(|&z| z < 1e-6));
+    assert_eq!(sol.lambda().len(), 2);
+    assert_eq!(Status::from_code(sol.status.code()), sol.status);
+}

@@ -95,3 +95,33 @@ fn ipopt_derivative_test_verdicts() {
     let bad = derivative_test::run(&mut wrong(false, false, true), Order::Second, 1e-4).unwrap();
     assert!(bad.errors >= 1, "{bad:?}");
 }
+
+#[test]
+fn ipopt_derivative_test_with_options_and_at_chosen_points() {
+    use ipopt::derivative_test::{DerivativeTest, DerivativeTestError};
+    let test = DerivativeTest::new(Order::First, 1e-4)
+        .option("point_perturbation_radius", 0.0)
+        .option("derivative_test_perturbation", 1e-7);
+    assert!(test.run(&mut wrong(false, false, false)).unwrap().passed());
+    // The planted error scales the ∂g₂/∂x₂ = 2x₂ entry: it vanishes at x₂ = 0
+    // (with x₂ ≥ 1 relaxed: from a start outside the bounds Ipopt checked another point).
+    let mut x_at_zero = X.to_vec();
+    x_at_zero[1] = 0.0;
+    let mut p = ipopt::test_problems::Rebound::new(wrong(true, false, false));
+    p.x_l[1] = Some(-10.0);
+    let reports = test.run_at(&mut p, &[X.to_vec(), x_at_zero]).unwrap();
+    assert_eq!(reports.len(), 2);
+    assert!(
+        !reports[0].passed() && reports[0].errors >= 1,
+        "{:?}",
+        reports[0]
+    );
+    assert!(reports[1].passed(), "{:?}", reports[1]);
+    // A point of the wrong length, and a bad option, are typed errors.
+    let e = test.run_at(&mut wrong(false, false, false), &[vec![1.0; 3]]);
+    assert!(matches!(e, Err(DerivativeTestError::Solve(_))), "{e:?}");
+    let e = DerivativeTest::new(Order::First, 1e-4)
+        .option("point_perturbation_radius", -1.0)
+        .run(&mut wrong(false, false, false));
+    assert!(matches!(e, Err(DerivativeTestError::Option(_))), "{e:?}");
+}
