@@ -24,10 +24,17 @@ fn solver(options: &[(&str, &str)]) -> Solver {
     s
 }
 
+fn reason(stats: &ipopt::SolveStats) -> String {
+    stats
+        .fresh_reason
+        .as_ref()
+        .map_or(String::new(), |r| format!(" [fresh: {r}]"))
+}
+
 fn describe(r: &Result<Solution, SolveError>) -> (String, usize, bool, Vec<f64>, f64) {
     match r {
         Ok(s) => (
-            format!("Ok({})", s.status),
+            format!("Ok({}){}", s.status, reason(&s.stats)),
             s.stats.iterations,
             s.stats.reoptimized,
             s.x().to_vec(),
@@ -60,7 +67,8 @@ fn run_one(seq: &mut Sequence) {
     let mut options = seq.before.clone();
     options.extend(seq.between.iter().copied());
     let fresh = describe(&solver(&options).solve(&mut *seq.second));
-    let same = again.0 == fresh.0
+    let status = |s: &str| s.split(" [").next().unwrap_or("").to_owned();
+    let same = status(&again.0) == status(&fresh.0)
         && again.1 == fresh.1
         && again
             .3
