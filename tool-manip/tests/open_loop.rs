@@ -112,3 +112,20 @@ fn estimator_flags_the_pivot_sliding() {
     let hard = slip_flag_delay_s(-4.0);
     assert!(hard <= 2.5, "flagged {hard:.2} s after A moved 1 mm");
 }
+
+/// A push on the object's top corner knocks the box below 1° for a moment (the plant gives
+/// it back as the push ends): that transient is not "object fallen", which must hold 0.5 s.
+#[test]
+fn a_box_knocked_down_for_a_moment_has_not_fallen() {
+    let r = run(&["push:object:t=40:F=6.0:T=0.5:dir=0:at=0.1,0.15"]);
+    let down: Vec<f64> = r
+        .rows
+        .iter()
+        .filter(|row| row.theta_o_rad < 1f64.to_radians() && row.t_s > 39.0)
+        .map(|row| row.t_s)
+        .collect();
+    assert!(!down.is_empty(), "the push knocks the box below 1°");
+    let span = down.last().unwrap() - down.first().unwrap();
+    assert!(span <= 0.5, "down for {span} s");
+    assert!(r.summary.success, "{:?}", r.summary);
+}

@@ -11,7 +11,8 @@ pub enum FailureKind {
     /// Tool–object normal force below the threshold for longer than the allowed time (the
     /// paper's "contact broken").
     ContactLost,
-    /// θ_O < 1° while the reference is past 5°, or θ_O beyond the goal by more than 20°.
+    /// θ_O < 1° while the reference is past 5°, or θ_O beyond the goal by more than 20°,
+    /// for longer than the allowed time (a box knocked down that rises again has not fallen).
     ObjectFallen,
     /// Corner A moved more than 5 mm from its start.
     PivotSlipped,
@@ -38,6 +39,8 @@ pub struct FailureThresholds {
     pub reference_active_rad: f64,
     /// "Fallen over": θ_O above the goal by more than this.
     pub overshoot_rad: f64,
+    /// How long θ_O may stay fallen (s); failure when strictly longer.
+    pub fallen_s: f64,
     /// Largest tolerated displacement of A (m).
     pub pivot_slip_m: f64,
 }
@@ -50,8 +53,29 @@ impl Default for FailureThresholds {
             fallen_theta_o_rad: 1f64.to_radians(),
             reference_active_rad: 5f64.to_radians(),
             overshoot_rad: 20f64.to_radians(),
+            fallen_s: 0.5,
             pivot_slip_m: 0.005,
         }
+    }
+}
+
+/// A condition that counts only once it has held for longer than a given time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Persistent {
+    /// Time of the first report of the current run of the condition.
+    since_s: Option<f64>,
+}
+
+impl Persistent {
+    /// Whether `condition` has held from an earlier report through `time_s` for strictly
+    /// longer than `hold_s`; a report without it resets the run.
+    fn held(&mut self, condition: bool, time_s: f64, hold_s: f64) -> bool {
+        if !condition {
+            self.since_s = None;
+            return false;
+        }
+        let since = *self.since_s.get_or_insert(time_s);
+        time_s - since > hold_s
     }
 }
 
@@ -60,8 +84,8 @@ impl Default for FailureThresholds {
 pub struct FailureMonitor {
     thresholds: FailureThresholds,
     pivot_start_m: Vec2,
-    /// Time of the first report of the current run of weak contact.
-    weak_since_s: Option<f64>,
+    weak_contact: Persistent,
+    fallen: Persistent,
     failure: Option<Failure>,
 }
 
@@ -75,7 +99,8 @@ impl FailureMonitor {
         Self {
             thresholds,
             pivot_start_m,
-            weak_since_s: None,
+            weak_contact: Persistent::default(),
+            fallen: Persistent::default(),
             failure: None,
         }
     }
@@ -96,10 +121,10 @@ impl FailureMonitor {
         if self.failure.is_some() {
             return self.failure;
         }
-        let kind = self
-            .contact_lost(report)
-            .or_else(|| self.fallen(report, theta_o_reference_rad, theta_o_goal_rad))
-            .or_else(|| self.pivot_slipped(report));
+        // Every persistent condition sees every report, so none of their runs has gaps.
+        let contact = self.contact_lost(report);
+        let fallen = self.fallen(report, theta_o_reference_rad, theta_o_goal_rad);
+        let kind = contact.or(fallen).or_else(|| self.pivot_slipped(report));
         self.failure = kind.map(|kind| Failure {
             kind,
             time_s: report.time_s,
@@ -110,22 +135,21 @@ impl FailureMonitor {
     fn contact_lost(&mut self, report: &StepReport) -> Option<FailureKind> {
         // Written as "not strong" so that a NaN force also counts as weak.
         let strong = report.tool_object_normal_n >= self.thresholds.contact_force_n;
-        if !strong {
-            let since = *self.weak_since_s.get_or_insert(report.time_s);
-            (report.time_s - since > self.thresholds.contact_lost_s)
-                .then_some(FailureKind::ContactLost)
-        } else {
-            self.weak_since_s = None;
-            None
-        }
+        let hold = self.thresholds.contact_lost_s;
+        self.weak_contact
+            .held(!strong, report.time_s, hold)
+            .then_some(FailureKind::ContactLost)
     }
 
-    fn fallen(&self, report: &StepReport, reference: f64, goal: f64) -> Option<FailureKind> {
+    fn fallen(&mut self, report: &StepReport, reference: f64, goal: f64) -> Option<FailureKind> {
         let theta_o = report.q[OBJECT + 2];
         let t = &self.thresholds;
         let fell_back = theta_o < t.fallen_theta_o_rad && reference > t.reference_active_rad;
         let fell_over = theta_o > goal + t.overshoot_rad;
-        (fell_back || fell_over).then_some(FailureKind::ObjectFallen)
+        let hold = t.fallen_s;
+        self.fallen
+            .held(fell_back || fell_over, report.time_s, hold)
+            .then_some(FailureKind::ObjectFallen)
     }
 
     fn pivot_slipped(&self, report: &StepReport) -> Option<FailureKind> {
@@ -189,23 +213,46 @@ mod tests {
         );
     }
 
+    /// Feeds `theta_o(t)` every 0.05 s from `from_s` for `steps`; the first failure.
+    fn run(
+        m: &mut FailureMonitor,
+        from_s: f64,
+        steps: usize,
+        reference: f64,
+        goal: f64,
+        theta_o: impl Fn(f64) -> f64,
+    ) -> Option<Failure> {
+        (0..steps).find_map(|k| {
+            let t = from_s + 0.05 * k as f64;
+            m.observe(&report(t, 1.0, theta_o(t), [0.0; 2]), reference, goal)
+        })
+    }
+
     #[test]
-    fn fallen_and_pivot_flags() {
+    fn fallen_after_more_than_half_a_second_and_not_on_a_transient() {
         let goal = 60f64.to_radians();
         let mut m = FailureMonitor::new([0.0, 0.0]);
         assert_eq!(
             m.observe(&report(0.05, 1.0, 0.0, [0.0; 2]), 0.0, goal),
             None
         );
-        let f = m
-            .observe(&report(0.1, 1.0, 0.01, [0.0; 2]), 0.1, goal)
-            .unwrap();
+        // Knocked down for 0.4 s, then back up: not fallen.
+        let dip = |t: f64| if t < 0.5 { 0.01 } else { 0.2 };
+        assert_eq!(run(&mut m, 0.1, 20, 0.1, goal, dip), None);
+        // Down for good: fallen on the first report more than 0.5 s after it went down.
+        let f = run(&mut m, 1.1, 40, 0.1, goal, |_| 0.01).unwrap();
         assert_eq!(f.kind, FailureKind::ObjectFallen);
+        assert!((f.time_s - 1.65).abs() < 1e-9, "{}", f.time_s);
+        // Over the goal by more than 20°, held: fallen over.
         let mut m = FailureMonitor::new([0.0, 0.0]);
-        let f = m
-            .observe(&report(0.1, 1.0, goal + 0.4, [0.0; 2]), goal, goal)
-            .unwrap();
+        let f = run(&mut m, 0.1, 40, goal, goal, |_| goal + 0.4).unwrap();
         assert_eq!(f.kind, FailureKind::ObjectFallen);
+        assert!((f.time_s - 0.65).abs() < 1e-9, "{}", f.time_s);
+    }
+
+    #[test]
+    fn pivot_flag() {
+        let goal = 60f64.to_radians();
         let mut m = FailureMonitor::new([0.0, 0.0]);
         assert_eq!(
             m.observe(&report(0.1, 1.0, 0.2, [-0.004, 0.0]), 0.2, goal),
