@@ -185,8 +185,8 @@ pub enum Controller {
 #[derive(Debug, Args, Default)]
 pub struct RobustArgs {
     /// MPC re-planning rate in Hz (paper: 2). The knot spacing and the rate bounds per knot
-    /// follow it; the horizon keeps --mpc-horizon-knots knots; each solve's budget is 0.8 of
-    /// the period (the first, cold solve gets 0.4 s).
+    /// follow it; the horizon keeps --mpc-horizon-knots knots; a wall-clock budget set with
+    /// --mpc-deadline-ms is capped at 0.8 of the period (the first, cold solve gets 0.4 s).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub mpc_rate_hz: Option<f64>,
     /// Tactile estimator rate in Hz (paper and default: 2).

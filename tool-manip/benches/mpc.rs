@@ -13,10 +13,10 @@ use std::time::Duration;
 use ipopt::set_mumps_analysis_reuse;
 use tool_manip::mechanics::{TH_G, TH_O};
 use tool_manip::mpc::{MpcController, MpcMeasurement, MpcOptions, MpcSolverOptions, MpcStep};
+use tool_manip::planner::Reference;
 use tool_manip::planner::{plan, Plan, PlannerOptions};
 use tool_manip::rng::Rng;
 use tool_manip::scenario::Scenario;
-use tool_manip::simulation::Reference;
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3

@@ -5,12 +5,14 @@
 //! catalogue) → problems (trajectory optimisation, later MPC and estimator);
 //! [`sensors`] (encoders, GelSlim) and [`rng`] for the simulator.
 
+pub mod command;
 pub mod estimator;
 pub mod experiments;
 pub mod horizon;
 pub mod mechanics;
 pub mod mpc;
 pub mod params;
+pub mod planar;
 pub mod planner;
 pub mod plant;
 pub mod report;

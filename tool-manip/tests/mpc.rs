@@ -10,10 +10,10 @@ use tool_manip::mpc::{
     CommandSource, MpcController, MpcMeasurement, MpcNlp, MpcOptions, MpcParameters, MpcStatus,
     MpcStep, SLACKS,
 };
+use tool_manip::planner::Reference;
 use tool_manip::planner::{plan, Plan, PlannerOptions};
 use tool_manip::rng::Rng;
 use tool_manip::scenario::Scenario;
-use tool_manip::simulation::Reference;
 
 const PERIOD_S: f64 = 0.5;
 

@@ -2,6 +2,7 @@
 //! MODEL.md §2.3 (p_S = p_B + R(θ_T) s, θ_T = θ_G + θ_S + γ_T).
 
 use super::{Estimate, Measurement, TactileEstimator, ToolKinematics};
+use crate::planar::{add, rotate};
 
 /// xorshift64* — deterministic and dependency-free.
 pub struct XorShift(u64);
@@ -112,15 +113,6 @@ pub fn history(
             }
         })
         .collect()
-}
-
-fn rotate(angle_rad: f64, v: [f64; 2]) -> [f64; 2] {
-    let (sin, cos) = angle_rad.sin_cos();
-    [cos * v[0] - sin * v[1], sin * v[0] + cos * v[1]]
-}
-
-fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] + b[0], a[1] + b[1]]
 }
 
 /// Feeds a history; the estimate after every sample (samples that were skipped before the

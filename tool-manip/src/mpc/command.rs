@@ -2,16 +2,11 @@
 //! force limit:
 //! θ_G,cmd = θ*_G; p_S,cmd = p̂_A + R(θ*_O) r̂_O + R(θ*_T) s; F_ff = R(θ*_G) u*, zero moment.
 
+use crate::command::{grasp_position_m, GripperCommand};
 use crate::mechanics::{TH_G, TH_O, TH_T, U_X, U_Y};
-use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
 use super::parameters::MpcMeasurement;
-
-fn rotate(theta_rad: f64, v: [f64; 2]) -> [f64; 2] {
-    let (s, c) = theta_rad.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
 
 /// The tool and force-limit constants the command needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,9 +33,7 @@ impl CommandGeometry {
         theta_o_rad: f64,
         theta_t_rad: f64,
     ) -> [f64; 2] {
-        let b = rotate(theta_o_rad, size_m);
-        let s = rotate(theta_t_rad, self.tool_grasp_m);
-        [pivot_m[0] + b[0] + s[0], pivot_m[1] + b[1] + s[1]]
+        grasp_position_m(pivot_m, size_m, theta_o_rad, theta_t_rad, self.tool_grasp_m)
     }
 
     /// The command of knot `z` for the estimated object; u is clamped to ±u_max (a solve
@@ -70,6 +63,7 @@ impl CommandGeometry {
 mod tests {
     use super::*;
     use crate::mechanics::NV;
+    use crate::planar::rotate;
 
     #[test]
     fn knot_command_places_the_grasp_and_clamps_the_force() {

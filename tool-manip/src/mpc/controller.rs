@@ -15,11 +15,11 @@ use std::time::{Duration, Instant};
 
 use ipopt::{SolveControl, SolveError, SolveStats, Solver, Status, StopReason, WarmStart};
 
+use crate::command::GripperCommand;
 use crate::horizon::{worst_rows, RowViolation};
 use crate::mechanics::NV;
-use crate::plant::GripperCommand;
+use crate::planner::Reference;
 use crate::scenario::Scenario;
-use crate::simulation::Reference;
 
 use super::command::CommandGeometry;
 use super::error::MpcError;

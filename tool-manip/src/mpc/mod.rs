@@ -15,7 +15,7 @@
 //! use tool_manip::mpc::{MpcController, MpcMeasurement, MpcOptions};
 //! use tool_manip::planner::{plan, PlannerOptions};
 //! use tool_manip::scenario::Scenario;
-//! use tool_manip::simulation::Reference;
+//! use tool_manip::planner::Reference;
 //!
 //! let s = Scenario::p0();
 //! let p = plan(&s, &PlannerOptions::default()).unwrap();

@@ -3,7 +3,7 @@
 //! structure, so consecutive steps re-optimise the same problem.
 
 use crate::mechanics::{NV, TH_G, TH_O, TH_T};
-use crate::simulation::Reference;
+use crate::planner::Reference;
 
 use super::error::MpcError;
 

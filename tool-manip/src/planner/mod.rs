@@ -2,10 +2,12 @@
 
 mod initial_guess;
 mod plan;
+mod reference;
 mod solver_options;
 mod trajectory_nlp;
 
 pub use initial_guess::initial_guess;
 pub use plan::{knot_limits, plan, screen, solve, worst_rows, Plan, PlanError, RowViolation};
+pub use reference::Reference;
 pub use solver_options::PlannerOptions;
 pub use trajectory_nlp::TrajectoryNlp;

@@ -3,40 +3,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use super::geometry::rotate;
-
-/// What the robot is asked to do during one step.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GripperCommand {
-    /// Commanded gripper pose (x_G, y_G, θ_G) in Σ_W (m, m, rad).
-    pub pose: [f64; 3],
-    /// Feed-forward wrench F_ff on the gripper in Σ_W (N, N, N·m).
-    pub wrench: [f64; 3],
-}
-
-impl GripperCommand {
-    /// Stay at `pose` with no feed-forward wrench.
-    pub fn hold(pose: [f64; 3]) -> Self {
-        Self {
-            pose,
-            wrench: [0.0; 3],
-        }
-    }
-
-    /// The command of a plan knot: pose and F_ff = (R(θ_G,cmd) u, 0), with u = w_G the
-    /// gripper's force on the tool in Σ_G (MODEL.md §3.4).
-    pub fn from_plan(pose: [f64; 3], u_gripper_n: [f64; 2]) -> Self {
-        let f = rotate(pose[2], u_gripper_n);
-        Self {
-            pose,
-            wrench: [f[0], f[1], 0.0],
-        }
-    }
-
-    pub(crate) fn is_finite(&self) -> bool {
-        self.pose.iter().chain(&self.wrench).all(|v| v.is_finite())
-    }
-}
+pub use crate::command::GripperCommand;
 
 /// The wrench K(q_G^cmd − q_G) + F_ff at the current gripper pose (the constant part of the
 /// spring force over the step; its K Δq_G part is the program's quadratic term).
@@ -89,11 +56,5 @@ mod tests {
         assert!((w[0] - 3.5).abs() < 1e-12);
         assert!((w[1] - (-1.6)).abs() < 1e-12);
         assert!((w[2] - 5.02).abs() < 1e-12);
-    }
-
-    #[test]
-    fn plan_feed_forward_is_u_rotated_into_the_world() {
-        let cmd = GripperCommand::from_plan([0.0, 0.0, std::f64::consts::FRAC_PI_2], [1.0, 2.0]);
-        assert!((cmd.wrench[0] + 2.0).abs() < 1e-12 && (cmd.wrench[1] - 1.0).abs() < 1e-12);
     }
 }

@@ -5,47 +5,11 @@
 //! `Δq_b = [Δx, Δy, Δθ]` moves the material point at world offset `r` from the origin by
 //! `Δp = (Δx, Δy) + Δθ·perp(r)` to first order; every contact and grasp row uses that map.
 
-/// A planar vector (m or N).
-pub type Vec2 = [f64; 2];
+pub use crate::planar::Vec2;
+pub(crate) use crate::planar::{add, cross, dot, norm, perp, rotate, scale, sub};
 
 /// Number of vertices of both plant polygons (a rectangle and a stick).
 pub const POLYGON_VERTICES: usize = 4;
-
-pub(crate) fn add(a: Vec2, b: Vec2) -> Vec2 {
-    [a[0] + b[0], a[1] + b[1]]
-}
-
-pub(crate) fn sub(a: Vec2, b: Vec2) -> Vec2 {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-pub(crate) fn scale(k: f64, a: Vec2) -> Vec2 {
-    [k * a[0], k * a[1]]
-}
-
-pub(crate) fn dot(a: Vec2, b: Vec2) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-/// 2D cross product a × b = a_x b_y − a_y b_x (MODEL.md §2.1).
-pub(crate) fn cross(a: Vec2, b: Vec2) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-pub(crate) fn norm(a: Vec2) -> f64 {
-    a[0].hypot(a[1])
-}
-
-/// z × a: a rotated by +90°. d/dθ (R(θ) r) = perp(R(θ) r).
-pub(crate) fn perp(a: Vec2) -> Vec2 {
-    [-a[1], a[0]]
-}
-
-/// R(θ) a.
-pub(crate) fn rotate(theta_rad: f64, a: Vec2) -> Vec2 {
-    let (s, c) = theta_rad.sin_cos();
-    [c * a[0] - s * a[1], s * a[0] + c * a[1]]
-}
 
 /// World position of the body point `r_body` (coordinates in the body frame).
 pub(crate) fn to_world(pose: [f64; 3], r_body: Vec2) -> Vec2 {

@@ -17,8 +17,8 @@ use crate::scenario::Scenario;
 
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::open_loop::OpenLoopController;
-use super::reference::Reference;
 use super::runner::ESTIMATOR_PERIOD_S;
+use crate::planner::Reference;
 
 /// Gating of MPC updates on a tactile transient: while the GelSlim's θ_S changes fast
 /// (an in-grasp slip in progress, e.g. during a knock) the controller keeps its last

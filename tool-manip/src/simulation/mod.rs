@@ -5,14 +5,13 @@ mod closed_loop;
 mod controller;
 mod disturbance;
 mod open_loop;
-mod reference;
 mod runner;
 
+pub use crate::planner::Reference;
 pub use closed_loop::{ClosedLoopController, ClosedLoopOptions, TransientGate};
 pub use controller::{Controller, Sensed, SolveRecord};
 pub use disturbance::{parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse};
 pub use open_loop::{knot_gripper_pose, OpenLoopController};
-pub use reference::Reference;
 pub use runner::{
     run_open_loop, run_trial, TrialConfig, TrialError, TrialResult, TrialRow, TrialSummary,
     ESTIMATOR_PERIOD_S, SUCCESS_TOLERANCE_RAD,

@@ -2,23 +2,16 @@
 //! gripper pose, gripper angle and feed-forward force through the stiffness
 //! controller, translated so that the tool touches B at t = 0.
 
+use crate::command::{grasp_position_m, GripperCommand};
 use crate::mechanics::{TH_G, TH_O, TH_T, U_X, U_Y};
-use crate::plant::GripperCommand;
+use crate::planner::Reference;
 use crate::scenario::Scenario;
-
-use super::reference::Reference;
-
-fn rotate(theta: f64, v: [f64; 2]) -> [f64; 2] {
-    let (s, c) = theta.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
 
 /// The gripper pose (p_S, θ_G) of a knot, for the nominal object and pivot.
 pub fn knot_gripper_pose(s: &Scenario, z: &[f64]) -> [f64; 3] {
-    let p_a = s.object.pivot_m;
-    let b = rotate(z[TH_O], [s.object.width_m, s.object.height_m]);
-    let grasp = rotate(z[TH_T], s.tool.grasp_m);
-    [p_a[0] + b[0] + grasp[0], p_a[1] + b[1] + grasp[1], z[TH_G]]
+    let size_m = [s.object.width_m, s.object.height_m];
+    let p_s = grasp_position_m(s.object.pivot_m, size_m, z[TH_O], z[TH_T], s.tool.grasp_m);
+    [p_s[0], p_s[1], z[TH_G]]
 }
 
 pub struct OpenLoopController {

@@ -19,7 +19,7 @@ use crate::sensors::{
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::disturbance::{Disturbance, ForcePulse};
 use super::open_loop::OpenLoopController;
-use super::reference::Reference;
+use crate::planner::Reference;
 
 /// The estimator runs at the paper's MPC rate.
 pub const ESTIMATOR_PERIOD_S: f64 = 0.5;

@@ -1,8 +1,8 @@
 //! The offline plan as a function of time: knots interpolated linearly,
 //! held at the last knot after the plan ends.
 
+use super::plan::Plan;
 use crate::mechanics::{NV, TH_O};
-use crate::planner::Plan;
 
 #[derive(Clone, Debug)]
 pub struct Reference {
