@@ -14,8 +14,10 @@ impl Rng {
         let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        // xorshift's one fixed point is 0 (splitmix64 reaches it for one seed only).
         Self {
-            state: (z ^ (z >> 31)) | 1,
+            state: if z == 0 { 0x2545_f491_4f6c_dd1d } else { z },
             spare_normal: None,
         }
     }

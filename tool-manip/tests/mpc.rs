@@ -456,57 +456,61 @@ fn a_large_lag_is_cut_short_through_the_slack_unless_rho_sigma_is_large() {
     }
 }
 
-/// A solve stopped by its iteration budget leaves its last iterate as the next warm start:
-/// with a budget too small to converge in one step, the MPC keeps converging across steps
-/// (never falling back to cold starts) and its optimum is the one an unlimited solve finds.
+/// Before any solution exists, a solve stopped by its iteration budget leaves its last
+/// iterate as the next warm start: with budgets too small to converge in one step, the MPC
+/// keeps converging across steps (never restarting cold) to the optimum an unlimited solve
+/// finds. Once a solution exists, a stopped step falls back to it and the next starts from it.
 #[test]
 fn a_budget_stopped_solve_is_continued_warm_by_the_next_step() {
     let (s, p) = p0_plan();
     let start = p.knots[0];
-    let measured = measurement_of(&s, &start, 0.0);
-    let mut reference = controller(&s, &p, MpcOptions::default());
-    let converged = reference.step(0.0, measured);
-    assert!(!converged.fallback, "{converged:?}");
-
-    let mut mpc = controller(&s, &p, MpcOptions::default());
-    mpc.set_max_iterations(3).unwrap();
-    let first = mpc.step(0.0, measured);
-    assert!(
-        !first.fallback,
-        "the cold step keeps its own budget: {first:?}"
-    );
-    // A 10° jump of θ_S: far from the previous solution, more than 3 iterations away.
+    // A 10° jump of θ_S from the plan: more than 3 iterations from the plan's knots.
     let jumped = measurement_of(&s, &start, 10f64.to_radians());
-    let mut stopped = 0;
-    let mut last = None;
-    for _ in 0..40 {
+    let mut tight = MpcOptions::default();
+    tight.solver.cold_max_iter = 3;
+    tight.solver.max_iter = 3;
+    let mut mpc = controller(&s, &p, tight);
+    let first = mpc.step(0.0, jumped);
+    assert_eq!(
+        first.status,
+        MpcStatus::IterationBudgetExceeded,
+        "{first:?}"
+    );
+    assert!(!first.warm_started && first.fallback);
+    println!("worst rows after 3 iterations: {:?}", first.worst_rows);
+    let names_a_row = |r: &tool_manip::horizon::RowViolation| {
+        r.row.contains(" at knot ") || r.row.starts_with("rate of")
+    };
+    assert!(!first.worst_rows.is_empty());
+    assert!(first.worst_rows.iter().all(names_a_row));
+    let mut stopped = 1;
+    let mut solved = None;
+    for _ in 0..60 {
         // Re-solves of the same time: each continues from the previous iterate.
         let step = mpc.step(0.0, jumped);
         assert!(step.warm_started, "{step:?}");
         assert!(step.iterations <= 3, "{step:?}");
         assert_command_ok(&s, &step);
-        if step.status == MpcStatus::IterationBudgetExceeded {
-            stopped += 1;
-            assert!(step.fallback);
-            if stopped == 1 {
-                println!("worst rows after 3 iterations: {:?}", step.worst_rows);
-                let names_a_row = |r: &tool_manip::horizon::RowViolation| {
-                    r.row.contains(" at knot ") || r.row.starts_with("rate of")
-                };
-                assert!(!step.worst_rows.is_empty());
-                assert!(step.worst_rows.iter().all(names_a_row));
-            }
-            continue;
+        if step.status != MpcStatus::IterationBudgetExceeded {
+            solved = Some(step);
+            break;
         }
-        last = Some(step);
-        break;
+        stopped += 1;
     }
-    let solved = last.expect("converges within 40 steps of 3 iterations");
-    println!("{stopped} budget-stopped steps, then {solved:?}");
-    assert!(stopped >= 1, "the jump needs more than one budget");
+    let solved = solved.expect("converges within 60 steps of 3 iterations");
+    println!("{stopped} budget-stopped steps, then {:?}", solved.status);
     assert!(matches!(solved.status, MpcStatus::Solved(_)), "{solved:?}");
     let mut fresh = controller(&s, &p, MpcOptions::default());
     let direct = fresh.step(0.0, jumped);
     let (a, b) = (solved.objective.unwrap(), direct.objective.unwrap());
     assert!((a - b).abs() <= 1e-3 * b.abs().max(1.0), "{a} vs {b}");
+
+    // With a solution, a stopped step falls back to it, shifted.
+    let step = mpc.step(PERIOD_S, measurement_of(&s, &start, 0.0));
+    if step.status == MpcStatus::IterationBudgetExceeded {
+        assert_eq!(
+            step.source,
+            CommandSource::PreviousSolution { knots_shifted: 1 }
+        );
+    }
 }

@@ -20,16 +20,10 @@ fn scenario(sets: &[&str]) -> Scenario {
 
 /// Deterministic perturbation of the initial point: angles ±0.05 rad, forces ±0.5 N.
 fn perturbed(x0: &[f64], seed: u64) -> Vec<f64> {
-    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut rng = tool_manip::rng::Rng::new(seed);
     x0.iter()
         .enumerate()
-        .map(|(i, &v)| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let unit = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            v + unit * if i % 9 < 3 { 0.1 } else { 1.0 }
-        })
+        .map(|(i, &v)| v + rng.uniform(-0.5, 0.5) * if i % 9 < 3 { 0.1 } else { 1.0 })
         .collect()
 }
 

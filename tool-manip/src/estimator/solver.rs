@@ -256,11 +256,11 @@ fn is_small(angle_step: &[f64], d_shared: &Shared, shared: &Shared, tolerance: f
 mod tests {
     use nalgebra::{DMatrix, DVector, Matrix2};
 
-    use super::super::testing::XorShift;
+    use super::super::testing::Rng;
     use super::*;
 
     /// A small random problem: 6 samples near a P0 arc, anisotropic weights.
-    fn problem_data(rng: &mut XorShift) -> (Vec<Sample>, Vec<f64>, Shared, Prior) {
+    fn problem_data(rng: &mut Rng) -> (Vec<Sample>, Vec<f64>, Shared, Prior) {
         let samples = (0..6)
             .map(|k| {
                 let a = rng.unit();
@@ -318,7 +318,7 @@ mod tests {
 
     #[test]
     fn schur_step_and_covariance_match_the_dense_normal_equations() {
-        let mut rng = XorShift::new(3);
+        let mut rng = Rng::new(3);
         let (samples, angles, shared, prior) = problem_data(&mut rng);
         let p = Problem {
             samples: &samples,
@@ -377,7 +377,7 @@ mod tests {
 
     #[test]
     fn solve_lowers_the_cost_and_keeps_the_gauge() {
-        let mut rng = XorShift::new(4);
+        let mut rng = Rng::new(4);
         let (samples, mut angles, mut shared, prior) = problem_data(&mut rng);
         let p = Problem {
             samples: &samples,

@@ -4,32 +4,7 @@
 use super::{Estimate, Measurement, TactileEstimator, ToolKinematics};
 use crate::planar::{add, rotate};
 
-/// xorshift64* — deterministic and dependency-free.
-pub struct XorShift(u64);
-
-impl XorShift {
-    pub fn new(seed: u64) -> Self {
-        Self(seed.max(1))
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    /// Uniform in (0, 1]: never 0, so Box-Muller's logarithm is finite.
-    pub fn unit(&mut self) -> f64 {
-        ((self.next_u64() >> 11) + 1) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Standard normal by Box-Muller (one of the pair; simplicity over speed).
-    pub fn gaussian(&mut self) -> f64 {
-        let (u1, u2) = (self.unit(), self.unit());
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-}
+pub use crate::rng::Rng;
 
 /// Sensor noise σ's (MODEL.md §3.5 for [`Noise::model`]).
 #[derive(Clone, Copy, Debug)]
@@ -86,7 +61,7 @@ pub struct Truth {
 pub fn history(
     tool: &ToolKinematics,
     noise: Noise,
-    rng: &mut XorShift,
+    rng: &mut Rng,
     pivot_x_m: impl Fn(usize) -> f64,
 ) -> Vec<Truth> {
     (0..RUN_SAMPLES)
@@ -100,12 +75,11 @@ pub fn history(
             let measurement = Measurement {
                 time_s,
                 p_s_m: [
-                    p_s[0] + noise.p_s_m * rng.gaussian(),
-                    p_s[1] + noise.p_s_m * rng.gaussian(),
+                    p_s[0] + noise.p_s_m * rng.normal(),
+                    p_s[1] + noise.p_s_m * rng.normal(),
                 ],
-                theta_g_rad: theta_t - theta_s - tool.gamma_rad
-                    + noise.theta_g_rad * rng.gaussian(),
-                theta_s_rad: theta_s + noise.theta_s_rad * rng.gaussian(),
+                theta_g_rad: theta_t - theta_s - tool.gamma_rad + noise.theta_g_rad * rng.normal(),
+                theta_s_rad: theta_s + noise.theta_s_rad * rng.normal(),
             };
             Truth {
                 measurement,

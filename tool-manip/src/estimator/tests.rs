@@ -1,6 +1,6 @@
 //! Scenario tests on synthetic P0 histories (400 samples at 2 Hz, θ_O 0 → 1 rad).
 
-use super::testing::{history, run, Noise, Truth, XorShift, SIZE_M, T1, T2};
+use super::testing::{history, run, Noise, Rng, Truth, SIZE_M, T1, T2};
 use super::{Estimate, EstimatorConfig, EstimatorError, Measurement, TactileEstimator};
 
 /// Independent noise draws for the statistical tests: coverage and error RMS of one run
@@ -21,7 +21,7 @@ fn no_slide(_: usize) -> f64 {
 }
 
 fn estimate_run(config: &EstimatorConfig, noise: Noise, seed: u64) -> (Vec<Estimate>, Vec<Truth>) {
-    let truth = history(&T1, noise, &mut XorShift::new(seed), no_slide);
+    let truth = history(&T1, noise, &mut Rng::new(seed), no_slide);
     let mut estimator = TactileEstimator::new(config.clone()).unwrap();
     (run(&mut estimator, &truth, &T1), truth)
 }
@@ -84,7 +84,7 @@ fn noise_free_history_is_recovered_to_1e6() {
         ..EstimatorConfig::default()
     };
     for tool in [T1, T2] {
-        let truth = history(&tool, Noise::NONE, &mut XorShift::new(1), no_slide);
+        let truth = history(&tool, Noise::NONE, &mut Rng::new(1), no_slide);
         let mut estimator = TactileEstimator::new(config.clone()).unwrap();
         let estimates = run(&mut estimator, &truth, &tool);
         let latest = angle_errors(&estimates, &truth);
@@ -153,8 +153,8 @@ fn noisy_history_error_band_and_no_false_slip() {
 /// sample is counted in `skipped` and the accuracy holds.
 #[test]
 fn missing_and_non_finite_samples_are_skipped() {
-    let mut truth = history(&T1, Noise::model(), &mut XorShift::new(99), no_slide);
-    let mut rng = XorShift::new(5);
+    let mut truth = history(&T1, Noise::model(), &mut Rng::new(99), no_slide);
+    let mut rng = Rng::new(5);
     let mut bad = 0;
     for (k, t) in truth.iter_mut().enumerate() {
         let m = &mut t.measurement;
@@ -174,8 +174,14 @@ fn missing_and_non_finite_samples_are_skipped() {
         EstimatorError::NoEstimate
     );
     let mut errors = Vec::new();
+    let mut estimated = false;
     for t in &truth[1..] {
-        let e = estimator.push(&t.measurement, &T1).unwrap();
+        // Until a first good sample arrives there is nothing to report.
+        let e = match estimator.push(&t.measurement, &T1) {
+            Err(EstimatorError::NoEstimate) if !estimated => continue,
+            e => e.unwrap(),
+        };
+        estimated = true;
         assert!(all_finite(e), "{e:?}");
         if e.time_s == t.measurement.time_s {
             errors.push(e.theta_o_rad - t.theta_o_rad);
@@ -197,7 +203,7 @@ fn missing_and_non_finite_samples_are_skipped() {
 /// estimate stays finite and flags the inconsistency as slip.
 #[test]
 fn extreme_readings_never_give_non_finite_estimates() {
-    let truth = history(&T1, Noise::model(), &mut XorShift::new(2), no_slide);
+    let truth = history(&T1, Noise::model(), &mut Rng::new(2), no_slide);
     let mut estimator = TactileEstimator::new(EstimatorConfig::default()).unwrap();
     run(&mut estimator, &truth[..30], &T1);
     for p_s_x_m in [1e200, 10.0, 10.0] {
@@ -237,7 +243,7 @@ fn sliding_pivot_is_flagged() {
         let mut delays = Vec::new();
         for seed in SEEDS {
             let slide = |k: usize| k.saturating_sub(start) as f64 * 1e-3;
-            let truth = history(&T1, Noise::model(), &mut XorShift::new(seed), slide);
+            let truth = history(&T1, Noise::model(), &mut Rng::new(seed), slide);
             let mut estimator = TactileEstimator::new(EstimatorConfig::default()).unwrap();
             let estimates = run(&mut estimator, &truth, &T1);
             let first = estimates.iter().position(|e| e.slip_detected);
@@ -326,7 +332,7 @@ fn invalid_config_names_the_field() {
         grasp_m: [f64::NAN, -0.2],
         gamma_rad: 0.0,
     };
-    let m = history(&T1, Noise::NONE, &mut XorShift::new(1), no_slide)[0].measurement;
+    let m = history(&T1, Noise::NONE, &mut Rng::new(1), no_slide)[0].measurement;
     assert_eq!(
         estimator.push(&m, &tool).unwrap_err().field(),
         Some("tool.grasp_m")
@@ -336,7 +342,7 @@ fn invalid_config_names_the_field() {
 /// An empty estimator has no estimate; reset forgets everything and restarts the gauge.
 #[test]
 fn reset_restarts_from_a_new_gauge_sample() {
-    let truth = history(&T1, Noise::NONE, &mut XorShift::new(1), no_slide);
+    let truth = history(&T1, Noise::NONE, &mut Rng::new(1), no_slide);
     let mut estimator = TactileEstimator::new(EstimatorConfig::default()).unwrap();
     assert!(estimator.estimate().is_none());
     run(&mut estimator, &truth[..50], &T1);

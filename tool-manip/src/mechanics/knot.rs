@@ -329,7 +329,7 @@ impl KnotModel {
 // Dense (row, var) loops read like the math they check.
 #[allow(clippy::needless_range_loop)]
 mod tests {
-    use super::super::testing::{all_scenarios, random_state, XorShift};
+    use super::super::testing::{all_scenarios, random_state, Rng};
     use super::*;
 
     const STEP: f64 = 1e-6;
@@ -437,7 +437,7 @@ mod tests {
 
     #[test]
     fn jacobian_matches_central_differences() {
-        let mut rng = XorShift::new(0x5eed_1234);
+        let mut rng = Rng::new(0x5eed_1234);
         let mut max_err: f64 = 0.0;
         for (name, p) in all_scenarios() {
             let m = KnotModel::new(&p);
@@ -465,7 +465,7 @@ mod tests {
 
     #[test]
     fn hessian_matches_central_differences_per_row() {
-        let mut rng = XorShift::new(0xabcd_ef01);
+        let mut rng = Rng::new(0xabcd_ef01);
         let mut max_err: f64 = 0.0;
         for (name, p) in all_scenarios() {
             let m = KnotModel::new(&p);
@@ -499,7 +499,7 @@ mod tests {
 
     #[test]
     fn hessian_is_linear_in_lambda_and_overwrites() {
-        let mut rng = XorShift::new(77);
+        let mut rng = Rng::new(77);
         let p = ModelParams::p0();
         let m = KnotModel::new(&p);
         let z = random_state(&mut rng);
@@ -526,7 +526,7 @@ mod tests {
     /// nonzero somewhere (except entries that the parameters make identically zero).
     #[test]
     fn sparsity_pattern_is_exact() {
-        let mut rng = XorShift::new(0x0123_4567);
+        let mut rng = Rng::new(0x0123_4567);
         for (name, p) in all_scenarios() {
             let m = KnotModel::new(&p);
             let mut jac_seen = [[0.0f64; NV]; NR];
@@ -599,7 +599,7 @@ mod tests {
     fn rows_match_independent_balance_off_equilibrium() {
         use super::super::geometry::{balance_residuals, knot_points, REFERENCE_POINTS_M};
         let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
-        let mut rng = XorShift::new(99);
+        let mut rng = Rng::new(99);
         for (name, p) in all_scenarios() {
             let m = KnotModel::new(&p);
             for _ in 0..50 {

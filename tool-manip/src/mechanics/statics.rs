@@ -88,7 +88,7 @@ pub fn static_knot(
 #[cfg(test)]
 mod tests {
     use super::super::geometry::balance_residuals;
-    use super::super::testing::{all_scenarios, p0_reference, XorShift};
+    use super::super::testing::{all_scenarios, p0_reference, Rng};
     use super::*;
 
     #[test]
@@ -132,7 +132,7 @@ mod tests {
 
     #[test]
     fn solution_balances_for_all_tools() {
-        let mut rng = XorShift::new(4242);
+        let mut rng = Rng::new(4242);
         for (name, p) in all_scenarios() {
             for _ in 0..100 {
                 let theta_o = rng.uniform(0.0, 1.5);

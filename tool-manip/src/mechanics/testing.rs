@@ -3,30 +3,10 @@
 use super::NV;
 use crate::params::ModelParams;
 
-/// xorshift64* — deterministic and dependency-free.
-pub struct XorShift(u64);
-
-impl XorShift {
-    pub fn new(seed: u64) -> Self {
-        Self(seed.max(1))
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * unit
-    }
-}
+pub use crate::rng::Rng;
 
 /// A random state, not necessarily in equilibrium: angles over wide ranges, forces ±3 N.
-pub fn random_state(rng: &mut XorShift) -> [f64; NV] {
+pub fn random_state(rng: &mut Rng) -> [f64; NV] {
     let theta_o = rng.uniform(-0.2, 1.8);
     let theta_t = theta_o + rng.uniform(1.2, 3.4);
     let mut z = [0.0; NV];

@@ -6,10 +6,10 @@
 //!   elapsed (x, λ, z_L, z_U; last knot repeated).
 //! * Each solve has an iteration budget (and, for real-time use, optionally a wall-clock
 //!   one). A failed, stopped or unusable solve falls back to the previous solution shifted;
-//!   without one, the gripper holds its measured pose with no feed-forward. A solve stopped
-//!   by its budget leaves its last iterate as the next step's warm start, so the solver
-//!   keeps converging across steps instead of restarting cold. A step never returns an
-//!   error and never a non-finite command.
+//!   without one, the gripper holds its measured pose with no feed-forward. Until a first
+//!   solution exists, a solve stopped by its budget leaves its last iterate as the next
+//!   step's warm start, so the solver keeps converging across steps instead of restarting
+//!   cold. A step never returns an error and never a non-finite command.
 
 use std::time::{Duration, Instant};
 
@@ -130,7 +130,8 @@ pub struct MpcController {
     /// Buffer of the shifted warm start (allocated once).
     warm: WarmStart,
     trajectory: Option<Trajectory>,
-    /// The last iterate of a solve stopped by its budget: the next warm start.
+    /// The last iterate of a solve stopped by its budget: the next warm start while there
+    /// is no accepted solution.
     unfinished: Option<Trajectory>,
     last_measurement: Option<MpcMeasurement>,
     last_command: Option<GripperCommand>,
@@ -328,7 +329,10 @@ impl MpcController {
     /// Shifts the previous solution into the warm-start buffer; false if there is none to
     /// use (first step, after a reset, warm starts off, or older than the horizon).
     fn prepare_warm_start(&mut self, time_s: f64) -> bool {
-        let latest = self.unfinished.as_ref().or(self.trajectory.as_ref());
+        // An accepted solution first: continuing a stopped iterate was measured to converge,
+        // after a state jump, to optima that the plant punishes (tests/closed_loop.rs, sensor
+        // faults); before any solution, the stopped iterate beats a cold start every step.
+        let latest = self.trajectory.as_ref().or(self.unfinished.as_ref());
         let Some(previous) = latest.filter(|_| self.options.warm_start) else {
             return false;
         };

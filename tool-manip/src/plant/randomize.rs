@@ -2,6 +2,7 @@
 //! by an independent uniform factor in [0.9, 1.1]. The plant itself is deterministic; this is
 //! the caller's tool, deterministic per seed.
 
+use crate::rng::Rng;
 use crate::scenario::Scenario;
 
 use super::config::PlantConfig;
@@ -29,10 +30,10 @@ impl Randomized {
 }
 
 /// Scales μ_A, μ_B, m_O, m_T (and draws the F_N factor), in that fixed order, by factors
-/// uniform in [0.9, 1.1] from a xorshift generator seeded with `seed`.
+/// uniform in [0.9, 1.1] from the project's generator seeded with `seed`.
 pub fn randomized(s: &Scenario, seed: u64) -> Randomized {
-    let mut rng = XorShift64Star::new(seed);
-    let mut factor = || 1.0 + RANDOMIZATION_FRACTION * (2.0 * rng.next_unit() - 1.0);
+    let mut rng = Rng::new(seed);
+    let mut factor = || 1.0 + RANDOMIZATION_FRACTION * (2.0 * rng.unit() - 1.0);
     let mut scenario = s.clone();
     scenario.floor.mu *= factor();
     scenario.tool.mu *= factor();
@@ -42,39 +43,6 @@ pub fn randomized(s: &Scenario, seed: u64) -> Randomized {
     Randomized {
         scenario,
         grip_force_factor,
-    }
-}
-
-/// xorshift64* (Vigna 2016), seeded through splitmix64 so that nearby seeds (0, 1, 2, …) give
-/// unrelated streams and seed 0 is not the all-zero fixed point.
-#[derive(Clone, Debug)]
-struct XorShift64Star {
-    state: u64,
-}
-
-impl XorShift64Star {
-    fn new(seed: u64) -> Self {
-        let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        Self {
-            state: if z == 0 { 0x2545_F491_4F6C_DD1D } else { z },
-        }
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.state;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.state = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in [0, 1) with 53 random bits.
-    fn next_unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
