@@ -34,6 +34,10 @@ fn p0_open_loop_without_disturbance_succeeds() {
         "{:?}",
         r.summary
     );
+    // An honest σ: the 95 % band holds the truth at about 95 % of the updates.
+    let coverage = r.summary.estimator_band_coverage;
+    assert!((0.85..=1.0).contains(&coverage), "{:?}", r.summary);
+    assert!(!r.summary.estimator_slip_flagged, "{:?}", r.summary);
     assert!(r
         .rows
         .iter()

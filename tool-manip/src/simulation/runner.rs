@@ -127,6 +127,11 @@ pub struct TrialSummary {
     pub final_theta_s_rad: f64,
     /// RMS of θ̂_O − θ_O over the estimator updates before any failure.
     pub estimator_rms_error_rad: f64,
+    /// Share of those updates whose 95 % band θ̂_O ± 1.96σ holds the true θ_O: about 0.95
+    /// when the estimator's σ is honest (NaN without updates).
+    pub estimator_band_coverage: f64,
+    /// Whether the estimator's slip monitor flagged slip at any update before a failure.
+    pub estimator_slip_flagged: bool,
     pub estimator_updates: usize,
     pub plant_steps: usize,
     pub plant_solver_reduced_accuracy_steps: usize,
@@ -172,7 +177,9 @@ struct Perception {
     last_tactile: Option<TactileSample>,
     next_update_s: f64,
     period_s: f64,
-    errors: Vec<f64>,
+    /// θ̂_O − θ_O and σ of θ̂_O of every update before a failure.
+    errors: Vec<(f64, f64)>,
+    slip_flagged: bool,
 }
 
 impl Perception {
@@ -189,6 +196,7 @@ impl Perception {
             next_update_s: 0.0,
             period_s: c.estimator_period_s,
             errors: Vec::new(),
+            slip_flagged: false,
         })
     }
 
@@ -222,7 +230,9 @@ impl Perception {
                 };
                 if let Ok(est) = self.estimator.push(&m, &self.tool) {
                     if !failed {
-                        self.errors.push(est.theta_o_rad - true_theta_o);
+                        let error = est.theta_o_rad - true_theta_o;
+                        self.errors.push((error, est.theta_o_std_rad));
+                        self.slip_flagged |= est.slip_detected;
                     }
                 }
             }
@@ -417,11 +427,10 @@ fn summarise(
     let final_theta_o = last.q[OBJECT + 2];
     let failure = monitor.failure();
     let errors = &perception.errors;
-    let rms = if errors.is_empty() {
-        f64::NAN
-    } else {
-        (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt()
-    };
+    let count = errors.len() as f64;
+    let rms = (errors.iter().map(|(e, _)| e * e).sum::<f64>() / count).sqrt();
+    let covered = errors.iter().filter(|(e, std)| e.abs() <= 1.96 * std).count();
+    let coverage = covered as f64 / count;
     TrialSummary {
         success: failure.is_none() && (final_theta_o - goal).abs() < SUCCESS_TOLERANCE_RAD,
         failure: failure.map(|f| failure_name(f.kind).to_owned()),
@@ -430,6 +439,8 @@ fn summarise(
         goal_theta_o_rad: goal,
         final_theta_s_rad: last.theta_s_rad,
         estimator_rms_error_rad: rms,
+        estimator_band_coverage: coverage,
+        estimator_slip_flagged: perception.slip_flagged,
         estimator_updates: errors.len(),
         plant_steps: steps,
         plant_solver_reduced_accuracy_steps: reduced,
