@@ -147,7 +147,8 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
             "{flag} needs the transient gate (--transient-gate-deg > 0)"
         )));
     }
-    o.validate().map_err(CliError::InvalidInput)?;
+    o.validate()
+        .map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(o)
 }
 

@@ -118,7 +118,7 @@ fn commands_stay_finite_and_in_limits_under_sensor_faults() {
             start,
             Default::default(),
         )
-        .map_err(tool_manip::simulation::TrialError::Setup)?;
+        .map_err(tool_manip::simulation::TrialError::ClosedLoop)?;
         Ok(Box::new(Checked {
             inner,
             u_max_n,

@@ -161,7 +161,7 @@ fn bad_closed_loop_options_name_the_field() {
     let p = plan(&s, &PlannerOptions::default()).unwrap();
     let c = TrialConfig::new(&s);
     for (options, field) in cases {
-        let e = options.validate().unwrap_err();
+        let e = options.validate().unwrap_err().to_string();
         assert!(e.contains(field), "{field}: {e}");
         // A trial refuses them before simulating anything.
         let e = run_closed_loop(&s, &p, &c, &options)

@@ -59,12 +59,12 @@ pub fn run_closed_loop(
     c: &TrialConfig,
     options: &ClosedLoopOptions,
 ) -> Result<TrialResult, TrialError> {
-    options.validate().map_err(TrialError::Setup)?;
+    options.validate().map_err(TrialError::ClosedLoop)?;
     let mut c = c.clone();
     c.estimator_period_s = options.estimator_period_s;
     run_trial(nominal, plan, &c, |s, reference, start| {
         ClosedLoopController::with_options(s, reference, start, options.clone())
             .map(|c| Box::new(c) as Box<dyn crate::simulation::Controller>)
-            .map_err(TrialError::Setup)
+            .map_err(TrialError::ClosedLoop)
     })
 }

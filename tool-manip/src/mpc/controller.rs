@@ -13,7 +13,10 @@
 
 use std::time::{Duration, Instant};
 
-use ipopt::{SolveControl, SolveError, SolveStats, Solver, Status, StopReason, WarmStart};
+use ipopt::{
+    OptionError, ProblemError, SolveControl, SolveError, SolveStats, Solver, Status, StopReason,
+    WarmStart,
+};
 
 use crate::command::GripperCommand;
 use crate::horizon::{worst_rows, RowViolation};
@@ -42,7 +45,45 @@ pub enum MpcStatus {
     /// A measurement field (or the time) was non-finite or out of range: no solve ran.
     InvalidMeasurement(&'static str),
     /// The problem data or options were rejected, or the solution was not finite.
-    InvalidProblem(String),
+    InvalidProblem(StepProblem),
+}
+
+/// What made a step's problem or solution unusable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepProblem {
+    /// The step's parameters were refused (the field is named).
+    Parameters { field: &'static str, reason: String },
+    /// Ipopt refused an option of the cold or warm regime.
+    Option(OptionError),
+    /// Ipopt refused the problem.
+    Problem(ProblemError),
+    /// The solution, or the command made from it, is not finite.
+    NotFinite,
+}
+
+impl std::fmt::Display for StepProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Parameters { field, reason } => write!(f, "parameter {field}: {reason}"),
+            Self::Option(e) => write!(f, "Ipopt option: {e}"),
+            Self::Problem(e) => write!(f, "Ipopt: {e}"),
+            Self::NotFinite => write!(f, "the solution or its command is not finite"),
+        }
+    }
+}
+
+impl From<MpcError> for StepProblem {
+    fn from(e: MpcError) -> Self {
+        match e {
+            MpcError::Invalid { field, reason } => Self::Parameters { field, reason },
+            MpcError::Option(e) => Self::Option(e),
+            MpcError::Solver(e) => Self::Problem(e),
+            other => Self::Parameters {
+                field: "scenario",
+                reason: other.to_string(),
+            },
+        }
+    }
 }
 
 /// Where the step's command came from.
@@ -257,7 +298,7 @@ impl MpcController {
         self.horizon
             .fill_theta_o(time_s, &mut self.parameters.reference_theta_o_rad);
         if let Err(e) = self.nlp.set_parameters(&self.parameters) {
-            return Attempt::none(MpcStatus::InvalidProblem(e.to_string()));
+            return Attempt::none(MpcStatus::InvalidProblem(e.into()));
         }
         let warm = self.prepare_warm_start(time_s);
         if !warm {
@@ -266,7 +307,7 @@ impl MpcController {
         let regime = if warm { Regime::Warm } else { Regime::Cold };
         if self.regime != Some(regime) {
             if let Err(e) = self.options.solver.apply_regime(&mut self.solver, regime) {
-                return Attempt::none(MpcStatus::InvalidProblem(e.to_string()));
+                return Attempt::none(MpcStatus::InvalidProblem(e.into()));
             }
             self.regime = Some(regime);
         }
@@ -287,11 +328,13 @@ impl MpcController {
                 let status = if self.store_solution(time_s, &solution.iterate) {
                     MpcStatus::Solved(solution.status)
                 } else {
-                    MpcStatus::InvalidProblem("the solution is not finite".into())
+                    MpcStatus::InvalidProblem(StepProblem::NotFinite)
                 };
                 (status, Some(solution.stats))
             }
-            Err(SolveError::Problem(e)) => (MpcStatus::InvalidProblem(e.to_string()), None),
+            Err(SolveError::Problem(e)) => {
+                (MpcStatus::InvalidProblem(StepProblem::Problem(e)), None)
+            }
             Err(SolveError::Failed(f)) => {
                 let status = match (f.stop_reason, f.status) {
                     (Some(StopReason::Deadline), _) => MpcStatus::DeadlineExceeded,
@@ -390,16 +433,14 @@ impl MpcController {
     ) -> Result<MpcStep, MpcStatus> {
         // A `Solved` status means store_solution has just kept this step's solution.
         let Some(x) = self.trajectory.as_ref().map(|t| t.solution.x.as_slice()) else {
-            return Err(MpcStatus::InvalidProblem("no stored solution".into()));
+            return Err(MpcStatus::InvalidProblem(StepProblem::NotFinite));
         };
         let knot: [f64; NV] = x[..NV].try_into().expect("NV-sized knot");
         let Some(command) = self
             .geometry
             .knot_command(&knot, measured.pivot_m, measured.size_m)
         else {
-            return Err(MpcStatus::InvalidProblem(
-                "the command is not finite".into(),
-            ));
+            return Err(MpcStatus::InvalidProblem(StepProblem::NotFinite));
         };
         let cost = self.nlp.cost(x);
         let mut slacks_rad = [0.0; SLACKS];

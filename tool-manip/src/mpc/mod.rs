@@ -37,7 +37,7 @@ pub mod parameters;
 pub mod shift;
 
 pub use command::CommandGeometry;
-pub use controller::{CommandSource, MpcController, MpcStatus, MpcStep};
+pub use controller::{CommandSource, MpcController, MpcStatus, MpcStep, StepProblem};
 pub use error::MpcError;
 pub use nlp::{mpc_rate_bounds_rad, MpcCost, MpcLayout, MpcNlp, SLACKS};
 pub use options::{MpcOptions, MpcSolverOptions};

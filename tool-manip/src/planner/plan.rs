@@ -3,7 +3,7 @@
 use std::fmt;
 use std::time::Duration;
 
-use ipopt::{SolveError, SolveStats, Solver, Status};
+use ipopt::{OptionError, ProblemError, SolveError, SolveStats, Solver, Status};
 use serde::Serialize;
 
 pub use crate::horizon::RowViolation;
@@ -23,7 +23,9 @@ pub struct Plan {
     pub objective: f64,
     pub tracking_cost: f64,
     pub force_cost: f64,
-    pub status: String,
+    /// How Ipopt ended (SolveSucceeded or SolvedToAcceptableLevel).
+    #[serde(serialize_with = "display")]
+    pub status: Status,
     pub iterations: usize,
     pub solve_time_s: f64,
     /// Largest |g_i| over the equality rows, from our own evaluation.
@@ -48,7 +50,10 @@ pub enum PlanError {
         message: String,
         worst_rows: Vec<RowViolation>,
     },
-    Ipopt(String),
+    /// Ipopt refused the problem or could not be created.
+    Ipopt(ProblemError),
+    /// Ipopt refused one of the planner's options.
+    Option(OptionError),
 }
 
 impl fmt::Display for PlanError {
@@ -81,16 +86,30 @@ impl fmt::Display for PlanError {
                 Ok(())
             }
             PlanError::Ipopt(e) => write!(f, "Ipopt: {e}"),
+            PlanError::Option(e) => write!(f, "Ipopt option: {e}"),
         }
     }
 }
 
-impl std::error::Error for PlanError {}
+impl std::error::Error for PlanError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            PlanError::Scenario(e) => Some(e),
+            PlanError::Option(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 impl From<ScenarioError> for PlanError {
     fn from(e: ScenarioError) -> Self {
         PlanError::Scenario(e)
     }
+}
+
+/// Serialises a value by its `Display` text.
+fn display<T: fmt::Display, S: serde::Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(v)
 }
 
 /// Limits of one knot as the mechanics checks need them.
@@ -119,10 +138,8 @@ pub fn screen(s: &Scenario) -> Result<(), PlanError> {
 /// Screens, builds and solves the TO for `s` with a fresh solver.
 pub fn plan(s: &Scenario, options: &PlannerOptions) -> Result<Plan, PlanError> {
     screen(s)?;
-    let mut solver = Solver::new().map_err(|e| PlanError::Ipopt(e.to_string()))?;
-    options
-        .apply(&mut solver)
-        .map_err(|e| PlanError::Ipopt(e.to_string()))?;
+    let mut solver = Solver::new().map_err(PlanError::Ipopt)?;
+    options.apply(&mut solver).map_err(PlanError::Option)?;
     let mut nlp = TrajectoryNlp::new(s);
     solve(&mut solver, &mut nlp, s.task.knot_period_s)
 }
@@ -141,7 +158,7 @@ pub fn solve(
             sol.stats.clone(),
             knot_period_s,
         )),
-        Err(SolveError::Problem(e)) => Err(PlanError::Ipopt(e.to_string())),
+        Err(SolveError::Problem(e)) => Err(PlanError::Ipopt(e)),
         Err(SolveError::Failed(f)) => {
             let worst_rows = f
                 .last_iterate
@@ -182,7 +199,7 @@ fn build_plan(
         objective: tracking + force,
         tracking_cost: tracking,
         force_cost: force,
-        status: status.to_string(),
+        status,
         iterations: stats.iterations,
         solve_time_s: stats.wall_time.max(Duration::ZERO).as_secs_f64(),
         max_equality_residual: eq,

@@ -93,10 +93,8 @@ impl CatalogRow {
 
 fn classify(result: &Result<Plan, PlanError>) -> (Outcome, String) {
     match result {
-        Ok(plan) if plan.status == Status::SolveSucceeded.to_string() => {
-            (Outcome::Planned, String::new())
-        }
-        Ok(plan) => (Outcome::Planned, plan.status.clone()),
+        Ok(plan) if plan.status == Status::SolveSucceeded => (Outcome::Planned, String::new()),
+        Ok(plan) => (Outcome::Planned, plan.status.to_string()),
         Err(
             e @ (PlanError::Scenario(_)
             | PlanError::StartInfeasible(_)
@@ -244,14 +242,16 @@ mod tests {
         }));
         assert_eq!(failed.outcome, Outcome::Failed);
         assert_eq!(
-            row(Err(PlanError::Ipopt("x".into()))).outcome,
+            row(Err(PlanError::Ipopt(ipopt::ProblemError::CreateFailed))).outcome,
             Outcome::Failed
         );
     }
 
     #[test]
     fn counts_total_and_group() {
-        let mut rows = vec![row(Err(PlanError::Ipopt("x".into())))];
+        let mut rows = vec![row(Err(PlanError::Ipopt(
+            ipopt::ProblemError::CreateFailed,
+        )))];
         rows.push(CatalogRow {
             floor: "S3".into(),
             outcome: Outcome::Planned,

@@ -64,7 +64,7 @@ pub fn plan_json(plan: &Plan, scenario: &Scenario) -> String {
     let record = PlanRecord {
         tool_manip_version: env!("CARGO_PKG_VERSION"),
         scenario,
-        status: &plan.status,
+        status: &plan.status.to_string(),
         objective: plan.objective,
         tracking_cost: plan.tracking_cost,
         force_cost: plan.force_cost,
@@ -130,7 +130,7 @@ mod tests {
             objective: 3.5,
             tracking_cost: 3.0,
             force_cost: 0.5,
-            status: "SolveSucceeded".into(),
+            status: ipopt::Status::SolveSucceeded,
             iterations: 7,
             solve_time_s: 0.01,
             max_equality_residual: 1e-12,

@@ -11,7 +11,7 @@
 use std::collections::VecDeque;
 
 use crate::mechanics::{NV, TH_G, TH_T};
-use crate::mpc::{CommandGeometry, MpcController, MpcMeasurement, MpcOptions, MpcStatus};
+use crate::mpc::{CommandGeometry, MpcController, MpcError, MpcMeasurement, MpcOptions, MpcStatus};
 use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
@@ -19,6 +19,41 @@ use super::controller::{Controller, Sensed, SolveRecord};
 use super::open_loop::OpenLoopController;
 use super::runner::ESTIMATOR_PERIOD_S;
 use crate::planner::Reference;
+
+/// Why closed-loop options or a controller were refused; names the field.
+#[derive(Debug)]
+pub enum ClosedLoopError {
+    /// A closed-loop option (or a transient-gate field) is out of range.
+    Invalid { field: &'static str, reason: String },
+    /// The MPC's options, or building it, failed.
+    Mpc(MpcError),
+}
+
+impl std::fmt::Display for ClosedLoopError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Invalid { field, reason } => {
+                write!(f, "invalid closed-loop option {field}: {reason}")
+            }
+            Self::Mpc(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for ClosedLoopError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Mpc(e) => Some(e),
+            Self::Invalid { .. } => None,
+        }
+    }
+}
+
+impl From<MpcError> for ClosedLoopError {
+    fn from(e: MpcError) -> Self {
+        Self::Mpc(e)
+    }
+}
 
 /// Gating of MPC updates on a tactile transient: while the GelSlim's θ_S changes fast
 /// (an in-grasp slip in progress, e.g. during a knock) the controller keeps its last
@@ -63,27 +98,37 @@ impl Default for TransientGate {
 
 impl TransientGate {
     /// Range checks; the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        let bad = |field: &str, why: String| Err(format!("invalid transient gate {field}: {why}"));
+    pub fn validate(&self) -> Result<(), ClosedLoopError> {
+        let bad =
+            |field: &'static str, why: String| Err(ClosedLoopError::Invalid { field, reason: why });
         if !(self.threshold_rad.is_finite() && self.threshold_rad > 0.0) {
             return bad(
-                "threshold_rad",
+                "transient_gate.threshold_rad",
                 format!("{} must be > 0", self.threshold_rad),
             );
         }
         if !(self.window_s.is_finite() && self.window_s >= 0.1) {
-            return bad("window_s", format!("{} must be ≥ 0.1 s", self.window_s));
+            return bad(
+                "transient_gate.window_s",
+                format!("{} must be ≥ 0.1 s", self.window_s),
+            );
         }
         if !(self.settle_s.is_finite() && self.settle_s >= 0.0) {
-            return bad("settle_s", format!("{} must be ≥ 0", self.settle_s));
+            return bad(
+                "transient_gate.settle_s",
+                format!("{} must be ≥ 0", self.settle_s),
+            );
         }
         let r = self.slow_rate_scale;
         if !(r.is_finite() && r > 0.0 && r <= 1.0) {
-            return bad("slow_rate_scale", format!("{r} must be in (0, 1]"));
+            return bad(
+                "transient_gate.slow_rate_scale",
+                format!("{r} must be in (0, 1]"),
+            );
         }
         if !(self.press_m.is_finite() && (0.0..=0.02).contains(&self.press_m)) {
             return bad(
-                "press_m",
+                "transient_gate.press_m",
                 format!("{} must be in [0, 0.02] m", self.press_m),
             );
         }
@@ -183,16 +228,17 @@ impl ClosedLoopOptions {
     }
 
     /// Range checks of every part; the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        self.mpc.validate().map_err(|e| e.to_string())?;
+    pub fn validate(&self) -> Result<(), ClosedLoopError> {
+        self.mpc.validate()?;
         if let Some(g) = &self.transient_gate {
             g.validate()?;
         }
         let p = self.estimator_period_s;
         if !(p.is_finite() && p >= 0.05) {
-            return Err(format!(
-                "invalid closed-loop option estimator_period_s: {p} must be ≥ 0.05 s (the plant step)"
-            ));
+            return Err(ClosedLoopError::Invalid {
+                field: "estimator_period_s",
+                reason: format!("{p} must be ≥ 0.05 s (the plant step)"),
+            });
         }
         Ok(())
     }
@@ -240,7 +286,7 @@ impl ClosedLoopController {
         reference: Reference,
         start_gripper_pose: [f64; 3],
         options: MpcOptions,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ClosedLoopError> {
         Self::with_options(
             scenario,
             reference,
@@ -258,18 +304,16 @@ impl ClosedLoopController {
         reference: Reference,
         start_gripper_pose: [f64; 3],
         options: ClosedLoopOptions,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ClosedLoopError> {
         options.validate()?;
         let period_s = options.mpc.period_s;
         let gate = options.transient_gate;
         let history_s = gate.map_or(period_s, |g| period_s.max(g.window_s + 0.15));
         let steady = options.mpc.deadline;
-        let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)
-            .map_err(|e| e.to_string())?;
+        let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)?;
         let steady_deadline = steady.filter(|&d| d < FIRST_SOLVE_BUDGET);
         if steady_deadline.is_some() {
-            mpc.set_deadline(Some(FIRST_SOLVE_BUDGET))
-                .map_err(|e| e.to_string())?;
+            mpc.set_deadline(Some(FIRST_SOLVE_BUDGET))?;
         }
         Ok(Self {
             steady_deadline,

@@ -8,7 +8,7 @@ mod open_loop;
 mod runner;
 
 pub use crate::planner::Reference;
-pub use closed_loop::{ClosedLoopController, ClosedLoopOptions, TransientGate};
+pub use closed_loop::{ClosedLoopController, ClosedLoopError, ClosedLoopOptions, TransientGate};
 pub use controller::{Controller, Sensed, SolveRecord};
 pub use disturbance::{parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse};
 pub use open_loop::{knot_gripper_pose, OpenLoopController};

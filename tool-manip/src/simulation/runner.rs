@@ -147,13 +147,19 @@ pub struct TrialResult {
 #[derive(Debug)]
 pub enum TrialError {
     Setup(String),
-    Plant { time_s: f64, message: String },
+    /// The closed loop's options or controller were refused (the field is named).
+    ClosedLoop(super::closed_loop::ClosedLoopError),
+    Plant {
+        time_s: f64,
+        message: String,
+    },
 }
 
 impl std::fmt::Display for TrialError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             TrialError::Setup(m) => write!(f, "trial setup: {m}"),
+            TrialError::ClosedLoop(e) => write!(f, "trial setup: {e}"),
             TrialError::Plant { time_s, message } => {
                 write!(f, "plant failed at t = {time_s:.2} s: {message}")
             }
@@ -429,7 +435,10 @@ fn summarise(
     let errors = &perception.errors;
     let count = errors.len() as f64;
     let rms = (errors.iter().map(|(e, _)| e * e).sum::<f64>() / count).sqrt();
-    let covered = errors.iter().filter(|(e, std)| e.abs() <= 1.96 * std).count();
+    let covered = errors
+        .iter()
+        .filter(|(e, std)| e.abs() <= 1.96 * std)
+        .count();
     let coverage = covered as f64 / count;
     TrialSummary {
         success: failure.is_none() && (final_theta_o - goal).abs() < SUCCESS_TOLERANCE_RAD,
