@@ -10,9 +10,14 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Tactile tool manipulation: plan a robot pushing a box with a hand-held tool.
 ///
-/// Exit status: 0 success; 1 a check failed or an output file could not be written; 2 invalid
-/// input (bad flag, scenario file or --set, out-of-range value); 3 physically infeasible or the
-/// solver failed.
+/// Exit status: 0 success (a simulated trial that fails is still a success of the command: its
+/// outcome is in the output); 1 a check failed or an output file could not be written; 2 invalid
+/// input (bad flag, scenario file, --set, disturbance or --out, out-of-range value), found
+/// before any work starts; 3 physically infeasible or the solver failed; 130 stopped by SIGINT
+/// or SIGTERM (experiments keep their finished trials: rerun with --resume).
+///
+/// Every command writes its --out directory whole or not at all: the files are staged in a
+/// hidden directory beside it and renamed into place with a manifest.json naming the run.
 #[derive(Debug, Parser)]
 #[command(name = "tool-manip", version, propagate_version = true)]
 pub struct Cli {
@@ -247,6 +252,32 @@ pub enum ExperimentCommand {
     Figures(FiguresArgs),
     /// The sweep that sets Disturbance 2's size: open-loop runs under knocks of growing size.
     CalibrateD2(CalibrateArgs),
+    /// Combine the journals of `table2 --shard I/N` runs into the table2.json and table2.md
+    /// that one unsharded run would have written (byte for byte).
+    Merge(MergeArgs),
+}
+
+/// Journal, resume and shard flags of a long experiment.
+#[derive(Debug, Args)]
+pub struct JournalArgs {
+    /// Continue the interrupted run whose journal is OUT.journal.jsonl (same flags): finished
+    /// trials are kept, not redone.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only shard I of N (0 ≤ I < N): the jobs whose index is I mod N. Each shard writes
+    /// its journal into --out; `experiment merge` combines them. Default 0/1 (everything).
+    #[arg(long, value_name = "I/N", default_value = "0/1")]
+    pub shard: String,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Output directories (holding journal.jsonl) or journal files of the shards.
+    #[arg(value_name = "DIR", required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Directory for the merged table2.json, table2.md and journal.jsonl.
+    #[arg(long, value_name = "DIR", default_value = "out/table2")]
+    pub out: PathBuf,
 }
 
 #[derive(Debug, Args)]
@@ -278,7 +309,10 @@ pub struct Table2Args {
     pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
-    /// Directory for table2.json and table2.md.
+    #[command(flatten)]
+    pub journal: JournalArgs,
+    /// Directory for table2.json, table2.md and journal.jsonl (while running, the journal is
+    /// DIR.journal.jsonl beside it).
     #[arg(long, value_name = "DIR", default_value = "out/table2")]
     pub out: PathBuf,
 }

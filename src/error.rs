@@ -4,6 +4,7 @@ use std::fmt;
 use std::process::ExitCode;
 
 use tool_manip::planner::PlanError;
+use tool_manip::report::OutputError;
 use tool_manip::scenario::ScenarioError;
 
 /// Why a command failed; the variant decides the exit status (documented in `--help`).
@@ -15,6 +16,8 @@ pub enum CliError {
     InvalidInput(String),
     /// Physically infeasible, or the solver failed: exit 3.
     Infeasible(String),
+    /// Stopped by SIGINT or SIGTERM; the message says how far the run got: exit 130.
+    Interrupted(String),
 }
 
 impl CliError {
@@ -23,6 +26,7 @@ impl CliError {
             CliError::Other(_) => 1,
             CliError::InvalidInput(_) => 2,
             CliError::Infeasible(_) => 3,
+            CliError::Interrupted(_) => 130,
         })
     }
 }
@@ -30,9 +34,10 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Other(m) | CliError::InvalidInput(m) | CliError::Infeasible(m) => {
-                f.write_str(m)
-            }
+            CliError::Other(m)
+            | CliError::InvalidInput(m)
+            | CliError::Infeasible(m)
+            | CliError::Interrupted(m) => f.write_str(m),
         }
     }
 }
@@ -57,5 +62,17 @@ impl From<PlanError> for CliError {
 impl From<std::io::Error> for CliError {
     fn from(e: std::io::Error) -> Self {
         CliError::Other(e.to_string())
+    }
+}
+
+/// A `--out` that is a file or someone else's directory is the user's input; a write that
+/// fails is not.
+impl From<OutputError> for CliError {
+    fn from(e: OutputError) -> Self {
+        if e.is_bad_target() {
+            CliError::InvalidInput(format!("--out: {e}"))
+        } else {
+            CliError::Other(e.to_string())
+        }
     }
 }

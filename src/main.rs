@@ -12,6 +12,7 @@ use clap::Parser;
 mod cli;
 mod commands;
 mod error;
+mod interrupt;
 mod output;
 mod progress;
 mod scenario_input;

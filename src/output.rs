@@ -15,3 +15,11 @@ pub fn print_text(text: &str) -> Result<(), CliError> {
         _ => Ok(()),
     }
 }
+
+/// The command line of this run, for the manifest of its output directory.
+pub fn run_description() -> String {
+    std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join(" ")
+}

@@ -7,12 +7,14 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use tool_manip::planner::{self, PlanError, PlannerOptions};
-use tool_manip::report::{count_by, write_catalog_files, CatalogFiles, CatalogRow, OutcomeCounts};
+use tool_manip::report::{
+    count_by, write_catalog_files, CatalogFiles, CatalogRow, OutcomeCounts, OutputDir,
+};
 use tool_manip::scenario::{catalog, Scenario, ScenarioError};
 
 use crate::cli::CatalogArgs;
 use crate::error::CliError;
-use crate::output::print_text;
+use crate::output::{print_text, run_description};
 use crate::progress::Progress;
 use crate::scenario_input::apply_overrides;
 
@@ -21,9 +23,11 @@ pub fn run(args: &CatalogArgs) -> Result<ExitCode, CliError> {
     // Keys and syntax of --set are the user's input: reject them once, up front. Their values
     // are checked per combination (a range may hold for one object and not another).
     apply_overrides(&mut Scenario::p0(), &args.overrides.set)?;
+    let mut out = OutputDir::create(&args.out)?;
     let started = Instant::now();
     let rows = sweep(&combinations, &args.overrides.set);
-    let files = write_catalog_files(&rows, &args.out)?;
+    let files = write_catalog_files(&rows, &mut out)?;
+    out.commit(&run_description())?;
     print_text(&summary(&rows, &files, started.elapsed()))?;
     Ok(ExitCode::SUCCESS)
 }

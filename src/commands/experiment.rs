@@ -1,147 +1,46 @@
 //! `experiment`: Table II, Figs. 4-5 and the Disturbance 2 calibration sweep.
 
+use std::cell::RefCell;
 use std::fmt::Write;
 use std::process::ExitCode;
-use std::sync::Mutex;
 
-use tool_manip::experiments::{
-    calibrate_knock, run_table2, table2_markdown, ControllerKind, KnockCalibration, Table2Config,
-    Table2Controller, CELL_NAMES,
-};
+use tool_manip::experiments::{calibrate_knock, KnockCalibration};
 use tool_manip::planner::Plan;
 use tool_manip::planner::{self, PlannerOptions};
-use tool_manip::report::write_text_file;
 use tool_manip::scenario::Scenario;
 
-use crate::cli::{CalibrateArgs, ExperimentArgs, ExperimentCommand, Table2Args};
+use crate::cli::{CalibrateArgs, ExperimentArgs, ExperimentCommand};
 use crate::error::CliError;
 use crate::output::print_text;
 use crate::progress::Progress;
 
 pub fn run(args: &ExperimentArgs) -> Result<ExitCode, CliError> {
     match &args.which {
-        ExperimentCommand::Table2(a) => table2(a),
+        ExperimentCommand::Table2(a) => super::table2::run(a),
+        ExperimentCommand::Merge(a) => super::table2::merge(a),
         ExperimentCommand::Figures(a) => super::figures::run(a),
         ExperimentCommand::CalibrateD2(a) => calibrate(a),
     }
 }
 
-/// The columns of `--controllers`; the robustification flags change the robust column only.
-fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliError> {
-    let kinds: Vec<ControllerKind> = if args.controllers.is_empty() {
-        vec![ControllerKind::OpenLoop, ControllerKind::ClosedLoop]
-    } else {
-        args.controllers
-            .iter()
-            .map(|&c| super::robust::kind(c))
-            .collect()
-    };
-    let robust = kinds.contains(&ControllerKind::RobustClosedLoop);
-    if super::robust::any(&args.robust) && !robust {
-        return Err(CliError::InvalidInput(
-            "the --mpc-* and --transient-* flags change the robust-closed-loop column: add it to --controllers".into(),
-        ));
-    }
-    let mut out = Vec::new();
-    for kind in kinds {
-        let mut c = Table2Controller::of(kind);
-        if kind == ControllerKind::RobustClosedLoop {
-            c.closed_loop = c
-                .closed_loop
-                .map(|o| super::robust::apply(o, &args.robust))
-                .transpose()?;
-        }
-        c.closed_loop = c
-            .closed_loop
-            .map(|o| super::robust::with_deadline(o, args.mpc_deadline_ms))
-            .transpose()?;
-        if out.iter().any(|o: &Table2Controller| o.name == c.name) {
-            return Err(CliError::InvalidInput(format!(
-                "--controllers: {} is listed twice",
-                c.name
-            )));
-        }
-        out.push(c);
-    }
-    Ok(out)
-}
-
-/// The rows of `--cells` (default: all five), as indices into `cells`.
-fn table2_cells(args: &Table2Args) -> Result<Vec<usize>, CliError> {
-    if args.cells.is_empty() {
-        return Ok((0..CELL_NAMES.len()).collect());
-    }
-    args.cells
-        .iter()
-        .map(|name| {
-            CELL_NAMES.iter().position(|c| c == name).ok_or_else(|| {
-                CliError::InvalidInput(format!(
-                    "--cells {name}: unknown row (one of {})",
-                    CELL_NAMES.join(", ")
-                ))
-            })
-        })
-        .collect()
-}
-
-fn table2(args: &Table2Args) -> Result<ExitCode, CliError> {
-    let controllers = table2_controllers(args)?;
-    let cells = table2_cells(args)?;
-    let scenario = Scenario::p0();
-    for o in controllers.iter().filter_map(|c| c.closed_loop.as_ref()) {
-        super::robust::check_scenario(o, &scenario)?;
-    }
-    let plan = planner::plan(&scenario, &PlannerOptions::default())?;
-    let d2 = match args.d2_knock_n {
-        Some(f) if f.is_finite() => [f, f],
-        Some(f) => {
-            return Err(CliError::InvalidInput(format!(
-                "--d2-knock-n {f}: must be finite"
-            )))
-        }
-        None => d2_knocks(&scenario, &plan)?,
-    };
-    let config = Table2Config {
-        scenario,
-        trials: args.trials as usize,
-        base_seed: args.seed,
-        d2_knock_n: d2,
-        workers: args.workers.max(1),
-        controllers,
-        cells,
-    };
-    let jobs = config.trials * config.cells.len() * config.controllers.len();
-    let bar = Mutex::new(Progress::new(jobs));
-    let started = std::time::Instant::now();
-    let table = run_table2(&config, &plan, &|done, _total, label| {
-        bar.lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .show(done, label);
-    });
-    bar.lock().unwrap_or_else(|p| p.into_inner()).finish("done");
-    let markdown = table2_markdown(&table);
-    let json = serde_json::to_string_pretty(&table).map_err(|e| CliError::Other(e.to_string()))?;
-    write_text_file(&args.out, "table2.json", &json)?;
-    write_text_file(&args.out, "table2.md", &markdown)?;
-    let mut out = markdown;
-    let _ = writeln!(
-        out,
-        "\n{:.1} s; wrote {}/table2.json, table2.md",
-        started.elapsed().as_secs_f64(),
-        args.out.display()
-    );
-    print_text(&out)?;
-    Ok(ExitCode::SUCCESS)
-}
-
-/// The calibrated Disturbance 2 knocks at 40 s and 150 s.
+/// The calibrated Disturbance 2 knocks at 40 s and 150 s, with a progress bar.
 pub fn d2_knocks(scenario: &Scenario, plan: &Plan) -> Result<[f64; 2], CliError> {
-    let at = |t| {
-        calibrate_knock(scenario, plan, t)
-            .map(|c| c.knock_n)
-            .map_err(|e| CliError::Other(e.to_string()))
-    };
-    Ok([at(40.0)?, at(150.0)?])
+    Ok([40.0, 150.0].map(|t| calibrated(scenario, plan, t).map(|c| c.knock_n)))
+        .and_then(|[a, b]| Ok([a?, b?]))
+}
+
+/// The calibration sweep at `time_s`, showing each open-loop run on the progress bar.
+fn calibrated(scenario: &Scenario, plan: &Plan, time_s: f64) -> Result<KnockCalibration, CliError> {
+    let bar = RefCell::new(None::<Progress>);
+    let result = calibrate_knock(scenario, plan, time_s, &|k, max| {
+        let mut bar = bar.borrow_mut();
+        bar.get_or_insert_with(|| Progress::new(max))
+            .show(k, &format!("calibrating Disturbance 2 at t = {time_s} s"));
+    });
+    if let Some(mut b) = bar.into_inner() {
+        b.finish("calibrated");
+    }
+    result.map_err(|e| CliError::Other(e.to_string()))
 }
 
 /// The calibration sweep of Disturbance 2 at `args.at`, as a Markdown table.
@@ -154,8 +53,7 @@ fn calibrate(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
     }
     let scenario = Scenario::p0();
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
-    let c =
-        calibrate_knock(&scenario, &plan, args.at).map_err(|e| CliError::Other(e.to_string()))?;
+    let c = calibrated(&scenario, &plan, args.at)?;
     print_text(&calibration_markdown(&c))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -8,6 +8,7 @@ mod figures;
 mod plan;
 mod robust;
 mod simulate;
+mod table2;
 
 use std::process::ExitCode;
 

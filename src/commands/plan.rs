@@ -4,21 +4,23 @@ use std::fmt::Write;
 use std::process::ExitCode;
 
 use tool_manip::planner::{self, Plan, PlannerOptions};
-use tool_manip::report::{write_plan_files, PlanFiles};
+use tool_manip::report::{write_plan_files, OutputDir, PlanFiles};
 
 use crate::cli::PlanArgs;
 use crate::error::CliError;
-use crate::output::print_text;
+use crate::output::{print_text, run_description};
 use crate::scenario_input::load_scenario;
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     let scenario = load_scenario(&args.scenario)?;
+    let mut out = OutputDir::create(&args.out)?;
     let options = PlannerOptions {
         print_level: args.print_level,
         ..PlannerOptions::default()
     };
     let plan = planner::plan(&scenario, &options)?;
-    let files = write_plan_files(&plan, &scenario, &args.out)?;
+    let files = write_plan_files(&plan, &scenario, &mut out)?;
+    out.commit(&run_description())?;
     print_text(&summary(&plan, &files))?;
     Ok(ExitCode::SUCCESS)
 }

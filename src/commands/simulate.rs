@@ -6,13 +6,13 @@ use std::process::ExitCode;
 use tool_manip::experiments::{run_closed_loop, run_controller};
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::plant::randomized;
-use tool_manip::report::{write_sim_files, SimFiles};
+use tool_manip::report::{write_sim_files, OutputDir, SimFiles};
 use tool_manip::sensors::FaultConfig;
 use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialResult};
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
-use crate::output::print_text;
+use crate::output::{print_text, run_description};
 use crate::scenario_input::load_scenario;
 
 pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
@@ -34,6 +34,7 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     if let Some(o) = &options {
         super::robust::check_scenario(o, &scenario)?;
     }
+    let mut out = OutputDir::create(&args.out)?;
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
     let result = match &options {
         Some(o) => run_closed_loop(&scenario, &plan, &config, o),
@@ -46,8 +47,9 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         kind.name(),
         args.seed,
         &args.disturbances,
-        &args.out,
+        &mut out,
     )?;
+    out.commit(&run_description())?;
     print_text(&summary(&result, &files))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -67,14 +67,17 @@ fn sweep_row(
     })
 }
 
-/// The Disturbance 2 knock at `time_s` for the nominal scenario and plan.
+/// The Disturbance 2 knock at `time_s` for the nominal scenario and plan; `progress(k, max)`
+/// is called before sweep run k (1-based) of at most `max`.
 pub fn calibrate_knock(
     scenario: &Scenario,
     plan: &Plan,
     time_s: f64,
+    progress: &dyn Fn(usize, usize),
 ) -> Result<KnockCalibration, TrialError> {
     let mut sweep = Vec::new();
     for k in 0..MAX_STEPS {
+        progress(k + 1, MAX_STEPS);
         let knock_n = FIRST_KNOCK_N + KNOCK_STEP_N * k as f64;
         let row = sweep_row(scenario, plan, time_s, knock_n)?;
         let found = row.max_in_grasp_rotation_deg > IRREVERSIBLE_SLIP_RAD.to_degrees();

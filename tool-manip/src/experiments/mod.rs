@@ -3,7 +3,9 @@
 mod calibration;
 mod figures;
 mod interval;
+mod journal;
 mod parallel;
+mod shard;
 mod table2;
 mod trial;
 
@@ -12,9 +14,12 @@ pub use calibration::{
 };
 pub use figures::{figure4, figure5, run_figure_trials, FigureTrials};
 pub use interval::wilson_95;
+pub use journal::{read_journal, Journal, JournalContents, JournalError, JournalHeader};
 pub use parallel::parallel_map;
+pub use shard::{Shard, ShardError, MAX_SHARDS};
 pub use table2::{
-    cells, d2_knock_trial, run_table2, table2_markdown, trial_config, Cell, CellResult, Table2,
-    Table2Config, Table2Controller, TrialOutcome, CELL_NAMES,
+    assemble_table2, cells, d2_knock_trial, run_table2, run_table2_jobs, table2_job_label,
+    table2_markdown, trial_config, Cell, CellResult, Table2, Table2Config, Table2Controller,
+    Table2Error, Table2Header, TrialOutcome, CELL_NAMES,
 };
 pub use trial::{run_closed_loop, run_controller, ControllerKind};

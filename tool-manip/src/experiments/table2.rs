@@ -3,7 +3,11 @@
 //! (an unexpected contact at t = 40 s and at t = 150 s), N seeded,
 //! parameter-randomised trials per cell (MODEL.md §3.6).
 
-use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt;
+
+use ipopt::StopToken;
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::planner::Plan;
 use crate::plant::randomized;
@@ -39,20 +43,27 @@ pub fn cells(d2_knock_n: [f64; 2]) -> Vec<Cell> {
     d1.into_iter().chain(d2).collect()
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialOutcome {
     pub seed: u64,
     pub success: bool,
     pub failure: Option<String>,
     pub failure_time_s: Option<f64>,
+    /// NaN when the trial failed to run (JSON: `null`).
+    #[serde(deserialize_with = "null_as_nan")]
     pub final_theta_o_deg: f64,
     pub error: Option<String>,
+}
+
+/// serde_json writes NaN as `null`; read it back as NaN.
+fn null_as_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 #[derive(Clone, Debug, Serialize)]
 pub struct CellResult {
     pub cell: Cell,
-    pub controller: &'static str,
+    pub controller: String,
     pub successes: usize,
     pub trials: usize,
     /// Wilson 95 % interval of the success rate.
@@ -67,11 +78,90 @@ pub struct Table2 {
     /// Disturbance 2 knocks at 40 s and 150 s (N).
     pub d2_knock_n: [f64; 2],
     /// The columns, in order.
-    pub controllers: Vec<&'static str>,
+    pub controllers: Vec<String>,
     /// Each column's closed-loop options (`null` for the open loop).
     pub closed_loop_options: Vec<Option<String>>,
     pub results: Vec<CellResult>,
 }
+
+/// Everything that decides Table II's jobs and the table made of their outcomes: the header
+/// of its journal, equal for every shard of one experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Table2Header {
+    pub trials_per_cell: usize,
+    pub base_seed: u64,
+    pub d2_knock_n: [f64; 2],
+    pub controllers: Vec<String>,
+    pub closed_loop_options: Vec<Option<String>>,
+    /// Indices into [`cells`] of the rows.
+    pub cells: Vec<usize>,
+}
+
+impl Table2Header {
+    /// Jobs in all: cells × controllers × trials, numbered cell-major, then controller, then
+    /// trial.
+    pub fn job_count(&self) -> usize {
+        self.cells.len() * self.controllers.len() * self.trials_per_cell
+    }
+
+    /// (row position, column position, seed) of job `index`.
+    fn job(&self, index: usize) -> (usize, usize, u64) {
+        let trials = self.trials_per_cell.max(1);
+        let per_cell = trials * self.controllers.len().max(1);
+        let trial = index % trials;
+        (
+            index / per_cell,
+            (index % per_cell) / trials,
+            self.base_seed.wrapping_add(trial as u64),
+        )
+    }
+}
+
+/// A Table II configuration or a set of outcomes that cannot make a table.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Table2Error {
+    /// The seeds base_seed .. base_seed + trials − 1 do not fit in a u64.
+    SeedOverflow { base_seed: u64, trials: usize },
+    /// No trials, rows or columns.
+    Empty(&'static str),
+    /// A row index outside [`CELL_NAMES`].
+    UnknownCell(usize),
+    /// A row's disturbance is invalid (e.g. the Disturbance 2 knock out of range).
+    Disturbance(String),
+    /// Jobs without an outcome (merging incomplete shards).
+    Missing {
+        missing: usize,
+        total: usize,
+        first: usize,
+    },
+}
+
+impl fmt::Display for Table2Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::SeedOverflow { base_seed, trials } => write!(
+                f,
+                "--seed {base_seed} with {trials} trials: seed + trials − 1 exceeds {}",
+                u64::MAX
+            ),
+            Self::Empty(what) => write!(f, "no {what} to run"),
+            Self::UnknownCell(i) => write!(f, "row {i} does not exist (0..{})", CELL_NAMES.len()),
+            Self::Disturbance(e) => write!(f, "{e}"),
+            Self::Missing {
+                missing,
+                total,
+                first,
+            } => write!(
+                f,
+                "{missing} of {total} trials have no outcome (the first is job {first}): \
+                 a shard is missing or unfinished"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Table2Error {}
 
 pub struct Table2Config {
     pub scenario: Scenario,
@@ -83,6 +173,51 @@ pub struct Table2Config {
     pub controllers: Vec<Table2Controller>,
     /// Indices into [`cells`] of the rows to run (default: all five).
     pub cells: Vec<usize>,
+}
+
+impl Table2Config {
+    /// The journal header of this configuration.
+    pub fn header(&self) -> Table2Header {
+        Table2Header {
+            trials_per_cell: self.trials,
+            base_seed: self.base_seed,
+            d2_knock_n: self.d2_knock_n,
+            controllers: self.controllers.iter().map(|c| c.name.to_owned()).collect(),
+            closed_loop_options: self
+                .controllers
+                .iter()
+                .map(|c| c.closed_loop.as_ref().map(ClosedLoopOptions::describe))
+                .collect(),
+            cells: self.cells.clone(),
+        }
+    }
+
+    /// Checks everything a trial would trip over, before any trial runs: the seed range, the
+    /// rows, and each row's disturbances (parsed against the scenario, limits included).
+    pub fn validate(&self) -> Result<(), Table2Error> {
+        if self.trials == 0 {
+            return Err(Table2Error::Empty("trials"));
+        }
+        if self.cells.is_empty() {
+            return Err(Table2Error::Empty("rows"));
+        }
+        if self.controllers.is_empty() {
+            return Err(Table2Error::Empty("controllers"));
+        }
+        if self.base_seed.checked_add(self.trials as u64 - 1).is_none() {
+            return Err(Table2Error::SeedOverflow {
+                base_seed: self.base_seed,
+                trials: self.trials,
+            });
+        }
+        let all = cells(self.d2_knock_n);
+        for &i in &self.cells {
+            let cell = all.get(i).ok_or(Table2Error::UnknownCell(i))?;
+            trial_config(&self.scenario, self.base_seed, &cell.disturbances)
+                .map_err(|e| Table2Error::Disturbance(e.to_string()))?;
+        }
+        Ok(())
+    }
 }
 
 /// One column of Table II: a name and, for a closed loop, its options.
@@ -113,19 +248,15 @@ impl Table2Controller {
 /// Row names accepted by `--cells`, in the order of [`cells`].
 pub const CELL_NAMES: [&str; 5] = ["d1-5", "d1-10", "d1-15", "d2-40", "d2-150"];
 
-struct Job {
-    cell: usize,
-    controller: usize,
-    seed: u64,
-}
-
+/// One trial's outcome; `None` when `stop` ended it before it finished.
 fn trial(
     scenario: &Scenario,
     plan: &Plan,
     cell: &Cell,
     controller: &Table2Controller,
     seed: u64,
-) -> TrialOutcome {
+    stop: Option<&StopToken>,
+) -> Option<TrialOutcome> {
     let outcome = |r: Result<TrialSummary, TrialError>| match r {
         Ok(s) => TrialOutcome {
             seed,
@@ -144,15 +275,19 @@ fn trial(
             error: Some(e.to_string()),
         },
     };
-    let c = match trial_config(scenario, seed, &cell.disturbances) {
+    let mut c = match trial_config(scenario, seed, &cell.disturbances) {
         Ok(c) => c,
-        Err(e) => return outcome(Err(e)),
+        Err(e) => return Some(outcome(Err(e))),
     };
+    c.stop = stop.cloned();
     let result = match &controller.closed_loop {
         None => run_controller(scenario, plan, &c, ControllerKind::OpenLoop),
         Some(options) => run_closed_loop(scenario, plan, &c, options),
     };
-    outcome(result.map(|t| t.summary))
+    match result {
+        Err(TrialError::Stopped { .. }) => None,
+        r => Some(outcome(r.map(|t| t.summary))),
+    }
 }
 
 /// The trial of Table II with `seed`: the plant randomised from it (±10 %), the
@@ -184,81 +319,118 @@ pub fn d2_knock_trial(
     trial_config(scenario, seed, &[knock_spec(time_s, knock_n)])
 }
 
-/// Runs every cell × controller × trial on `workers` threads; `progress` is
+/// Runs the jobs `jobs` (indices, see [`Table2Header::job_count`]) on `config.workers`
+/// threads; `done(index, outcome)` is called as each finishes. Once `stop` is set no job
+/// starts, running ones end at their next plant step, and neither is reported.
+pub fn run_table2_jobs(
+    config: &Table2Config,
+    plan: &Plan,
+    jobs: &[usize],
+    stop: Option<&StopToken>,
+    done: &(dyn Fn(usize, &TrialOutcome) + Sync),
+) {
+    let header = config.header();
+    let all = cells(config.d2_knock_n);
+    let run = |&index: &usize| {
+        if stop.is_some_and(StopToken::is_stopped) {
+            return;
+        }
+        let (row, column, seed) = header.job(index);
+        let (Some(cell), Some(controller)) = (
+            config.cells.get(row).and_then(|&i| all.get(i)),
+            config.controllers.get(column),
+        ) else {
+            return;
+        };
+        if let Some(o) = trial(&config.scenario, plan, cell, controller, seed, stop) {
+            done(index, &o);
+        }
+    };
+    parallel_map(jobs, config.workers, &run, &|_, _, _| {});
+}
+
+/// What job `index` is, for progress lines: `initial in-grasp rotation 5° open-loop seed 3`.
+pub fn table2_job_label(header: &Table2Header, index: usize) -> String {
+    let (row, column, seed) = header.job(index);
+    let all = cells(header.d2_knock_n);
+    let cell = header.cells.get(row).and_then(|&i| all.get(i));
+    format!(
+        "{} {} seed {seed}",
+        cell.map_or("?", |c| c.label.as_str()),
+        header.controllers.get(column).map_or("?", String::as_str)
+    )
+}
+
+/// Table II from the outcomes of all of `header`'s jobs: a single run and a merge of shards
+/// build it from the same outcomes, so they write the same bytes.
+pub fn assemble_table2(
+    header: &Table2Header,
+    outcomes: &BTreeMap<usize, TrialOutcome>,
+) -> Result<Table2, Table2Error> {
+    let total = header.job_count();
+    let missing: Vec<usize> = (0..total).filter(|i| !outcomes.contains_key(i)).collect();
+    if let Some(&first) = missing.first() {
+        return Err(Table2Error::Missing {
+            missing: missing.len(),
+            total,
+            first,
+        });
+    }
+    let all = cells(header.d2_knock_n);
+    let rows: Vec<Cell> = header
+        .cells
+        .iter()
+        .map(|&i| all.get(i).cloned().ok_or(Table2Error::UnknownCell(i)))
+        .collect::<Result<_, _>>()?;
+    let ordered = (0..total)
+        .filter_map(|i| outcomes.get(&i).cloned())
+        .collect();
+    Ok(Table2 {
+        trials_per_cell: header.trials_per_cell,
+        base_seed: header.base_seed,
+        d2_knock_n: header.d2_knock_n,
+        controllers: header.controllers.clone(),
+        closed_loop_options: header.closed_loop_options.clone(),
+        results: collect(&rows, &header.controllers, header.trials_per_cell, ordered),
+    })
+}
+
+/// Runs every cell × controller × trial on `workers` threads (no journal); `progress` is
 /// called after each trial with (done, total, what just finished).
 pub fn run_table2(
     config: &Table2Config,
     plan: &Plan,
     progress: &(dyn Fn(usize, usize, &str) + Sync),
-) -> Table2 {
-    let all = cells(config.d2_knock_n);
-    let cells: Vec<Cell> = config
-        .cells
-        .iter()
-        .filter_map(|&i| all.get(i).cloned())
-        .collect();
-    let controllers = &config.controllers;
-    let jobs: Vec<Job> = (0..cells.len())
-        .flat_map(|cell| (0..controllers.len()).map(move |controller| (cell, controller)))
-        .flat_map(|(cell, controller)| {
-            (0..config.trials).map(move |k| Job {
-                cell,
-                controller,
-                seed: config.base_seed + k as u64,
-            })
-        })
-        .collect();
-    let run = |job: &Job| {
-        trial(
-            &config.scenario,
-            plan,
-            &cells[job.cell],
-            &controllers[job.controller],
-            job.seed,
-        )
-    };
-    let report = |done: usize, total: usize, i: usize| {
-        let job = &jobs[i];
-        progress(
-            done,
-            total,
-            &format!(
-                "{} {} seed {}",
-                cells[job.cell].label, controllers[job.controller].name, job.seed
-            ),
-        );
-    };
-    let outcomes = parallel_map(&jobs, config.workers, &run, &report);
-    let names: Vec<&'static str> = controllers.iter().map(|c| c.name).collect();
-    let results = collect(&cells, &names, config.trials, outcomes);
-    Table2 {
-        controllers: names,
-        closed_loop_options: controllers
-            .iter()
-            .map(|c| c.closed_loop.as_ref().map(ClosedLoopOptions::describe))
-            .collect(),
-        trials_per_cell: config.trials,
-        base_seed: config.base_seed,
-        d2_knock_n: config.d2_knock_n,
-        results,
-    }
+) -> Result<Table2, Table2Error> {
+    config.validate()?;
+    let header = config.header();
+    let total = header.job_count();
+    let jobs: Vec<usize> = (0..total).collect();
+    let outcomes = std::sync::Mutex::new(BTreeMap::new());
+    run_table2_jobs(config, plan, &jobs, None, &|i, o| {
+        let mut m = outcomes.lock().unwrap_or_else(|p| p.into_inner());
+        m.insert(i, o.clone());
+        progress(m.len(), total, &table2_job_label(&header, i));
+    });
+    let outcomes = outcomes.into_inner().unwrap_or_else(|p| p.into_inner());
+    assemble_table2(&header, &outcomes)
 }
 
 fn collect(
     cells: &[Cell],
-    names: &[&'static str],
+    names: &[String],
     trials: usize,
     outcomes: Vec<TrialOutcome>,
 ) -> Vec<CellResult> {
     let mut it = outcomes.into_iter();
     let mut results = Vec::new();
     for cell in cells {
-        for &name in names {
+        for name in names {
             let outcomes: Vec<TrialOutcome> = it.by_ref().take(trials).collect();
             let successes = outcomes.iter().filter(|o| o.success).count();
             results.push(CellResult {
                 cell: cell.clone(),
-                controller: name,
+                controller: name.clone(),
                 successes,
                 trials,
                 interval_95: wilson_95(successes, trials),
@@ -298,7 +470,8 @@ pub fn table2_markdown(t: &Table2) -> String {
         "\n{} seeded, parameter-randomised trials per cell (seeds {}..{}); success = no failure flag and |θ_O(T) − θ_O,g| < 5°; [a, b] = Wilson 95 % interval. Disturbance 2 = knock on the tool for 0.5 s, 5 cm behind the tip: {:.2} N at 40 s, {:.2} N at 150 s (calibrated: the smallest knock whose nominal open-loop run slips the grasp by more than 2°).\n",
         t.trials_per_cell,
         t.base_seed,
-        t.base_seed + t.trials_per_cell as u64 - 1,
+        t.base_seed
+            .saturating_add((t.trials_per_cell as u64).saturating_sub(1)),
         t.d2_knock_n[0],
         t.d2_knock_n[1]
     ));

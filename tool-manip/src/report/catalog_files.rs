@@ -1,11 +1,10 @@
 //! `catalog.csv` and `catalog.md` of a catalogue sweep.
 
 use std::fmt::Write;
-use std::io;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use super::catalog_outcome::{count_by, CatalogRow, Outcome, OutcomeCounts};
-use super::plan_files::{create_dir, write_file};
+use super::output_dir::{OutputDir, OutputError};
 
 /// Header of `catalog.csv`.
 pub const CATALOG_CSV_HEADER: &str =
@@ -103,16 +102,15 @@ fn md_cell(text: &str) -> String {
     text.replace('|', "\\|").replace(['\n', '\r'], " ")
 }
 
-/// Creates `dir` if needed and writes `catalog.csv` and `catalog.md`. Errors name the file.
-pub fn write_catalog_files(rows: &[CatalogRow], dir: &Path) -> io::Result<CatalogFiles> {
-    create_dir(dir)?;
-    let files = CatalogFiles {
-        csv: dir.join("catalog.csv"),
-        markdown: dir.join("catalog.md"),
-    };
-    write_file(&files.csv, &catalog_csv(rows))?;
-    write_file(&files.markdown, &catalog_markdown(rows))?;
-    Ok(files)
+/// Stages `catalog.csv` and `catalog.md` in `out` (the caller commits). Errors name the file.
+pub fn write_catalog_files(
+    rows: &[CatalogRow],
+    out: &mut OutputDir,
+) -> Result<CatalogFiles, OutputError> {
+    Ok(CatalogFiles {
+        csv: out.write("catalog.csv", catalog_csv(rows).as_bytes())?,
+        markdown: out.write("catalog.md", catalog_markdown(rows).as_bytes())?,
+    })
 }
 
 #[cfg(test)]

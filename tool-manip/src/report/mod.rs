@@ -5,12 +5,14 @@
 //! * [`plan_files`] and [`plan_plot`]: `plan.csv`, `plan.json` and `plan.svg` of one [`Plan`];
 //! * [`catalog_outcome`] and [`catalog_files`]: the classified catalogue sweep and its
 //!   `catalog.csv` / `catalog.md`;
-//! * [`sim_files`]: `sim.csv`, `summary.json` and the plots of one simulated trial.
+//! * [`sim_files`]: `sim.csv`, `summary.json` and the plots of one simulated trial;
+//! * [`output_dir`]: every command's output directory, staged and renamed into place whole.
 //!
 //! [`Plan`]: crate::planner::Plan
 
 pub mod catalog_files;
 pub mod catalog_outcome;
+pub mod output_dir;
 pub mod plan_files;
 pub mod plan_plot;
 pub mod png;
@@ -22,9 +24,8 @@ pub use catalog_files::{
     catalog_csv, catalog_markdown, write_catalog_files, CatalogFiles, CATALOG_CSV_HEADER,
 };
 pub use catalog_outcome::{count_by, CatalogRow, Outcome, OutcomeCounts};
-pub use plan_files::{
-    plan_csv, plan_json, write_plan_files, write_text_file, PlanFiles, PLAN_CSV_HEADER,
-};
+pub use output_dir::{OutputDir, OutputError, MANIFEST};
+pub use plan_files::{plan_csv, plan_json, write_plan_files, PlanFiles, PLAN_CSV_HEADER};
 pub use plan_plot::plan_figure;
 pub use png::svg_to_png;
 pub use sim_files::{sim_csv, write_sim_files, SimFiles, SIM_CSV_HEADER};

@@ -2,14 +2,14 @@
 //! solve summary) and `plan.svg` (see [`super::plan_plot`]).
 
 use std::fmt::Write;
-use std::io;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
 use crate::planner::Plan;
 use crate::scenario::Scenario;
 
+use super::output_dir::{OutputDir, OutputError};
 use super::plan_plot::plan_figure;
 
 /// Header of `plan.csv`: knot index, time, then the knot variables with their SI units.
@@ -81,41 +81,18 @@ pub fn plan_json(plan: &Plan, scenario: &Scenario) -> String {
     text
 }
 
-/// Creates `dir` if needed and writes `plan.csv`, `plan.json` and `plan.svg` into it. Errors
-/// name the file.
-pub fn write_plan_files(plan: &Plan, scenario: &Scenario, dir: &Path) -> io::Result<PlanFiles> {
-    create_dir(dir)?;
-    let files = PlanFiles {
-        csv: dir.join("plan.csv"),
-        json: dir.join("plan.json"),
-        svg: dir.join("plan.svg"),
-    };
-    write_file(&files.csv, &plan_csv(plan))?;
-    write_file(&files.json, &plan_json(plan, scenario))?;
-    write_file(&files.svg, &plan_figure(plan, scenario).to_svg())?;
-    Ok(files)
-}
-
-pub(crate) fn create_dir(dir: &Path) -> io::Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        io::Error::new(
-            e.kind(),
-            format!("cannot create directory {}: {e}", dir.display()),
-        )
+/// Stages `plan.csv`, `plan.json` and `plan.svg` in `out` (see [`OutputDir`]; the caller
+/// commits). Errors name the file.
+pub fn write_plan_files(
+    plan: &Plan,
+    scenario: &Scenario,
+    out: &mut OutputDir,
+) -> Result<PlanFiles, OutputError> {
+    Ok(PlanFiles {
+        csv: out.write("plan.csv", plan_csv(plan).as_bytes())?,
+        json: out.write("plan.json", plan_json(plan, scenario).as_bytes())?,
+        svg: out.write("plan.svg", plan_figure(plan, scenario).to_svg().as_bytes())?,
     })
-}
-
-pub(crate) fn write_file(path: &Path, text: &str) -> io::Result<()> {
-    std::fs::write(path, text)
-        .map_err(|e| io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display())))
-}
-
-/// Writes `text` to `dir/name`, creating `dir`; returns the path.
-pub fn write_text_file(dir: &Path, name: &str, text: &str) -> io::Result<std::path::PathBuf> {
-    create_dir(dir)?;
-    let path = dir.join(name);
-    write_file(&path, text)?;
-    Ok(path)
 }
 
 #[cfg(test)]
@@ -169,7 +146,9 @@ mod tests {
     fn writes_the_three_files() {
         let dir =
             std::env::temp_dir().join(format!("tool-manip-plan-files-{}", std::process::id()));
-        let files = write_plan_files(&tiny_plan(), &Scenario::p0(), &dir).unwrap();
+        let mut out = OutputDir::create(&dir).unwrap();
+        let files = write_plan_files(&tiny_plan(), &Scenario::p0(), &mut out).unwrap();
+        out.commit("plan test").unwrap();
         for path in [&files.csv, &files.json, &files.svg] {
             assert!(
                 std::fs::metadata(path).unwrap().len() > 0,

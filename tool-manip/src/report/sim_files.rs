@@ -3,15 +3,14 @@
 //! (the paper's Fig. 4), θ_S true vs measured, contact forces.
 
 use std::fmt::Write;
-use std::io;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
 use crate::scenario::Scenario;
 use crate::simulation::{TrialResult, TrialRow};
 
-use super::plan_files::{create_dir, write_file};
+use super::output_dir::{OutputDir, OutputError};
 use super::svg::{Figure, Panel, Series};
 
 pub const SIM_CSV_HEADER: &str =
@@ -168,29 +167,30 @@ pub fn forces_figure(rows: &[TrialRow]) -> Figure {
         .size(960.0, 280.0)
 }
 
+/// Stages `sim.csv`, `summary.json` and the three plots in `out` (the caller commits).
 pub fn write_sim_files(
     result: &TrialResult,
     scenario: &Scenario,
     controller: &str,
     seed: u64,
     disturbances: &[String],
-    dir: &Path,
-) -> io::Result<SimFiles> {
-    create_dir(dir)?;
-    let files = SimFiles {
-        csv: dir.join("sim.csv"),
-        json: dir.join("summary.json"),
-        theta_o_svg: dir.join("theta_o.svg"),
-        theta_s_svg: dir.join("theta_s.svg"),
-        forces_svg: dir.join("forces.svg"),
-    };
-    write_file(&files.csv, &sim_csv(&result.rows))?;
-    write_file(
-        &files.json,
-        &sim_json(result, scenario, controller, seed, disturbances),
-    )?;
-    write_file(&files.theta_o_svg, &theta_o_figure(&result.rows).to_svg())?;
-    write_file(&files.theta_s_svg, &theta_s_figure(&result.rows).to_svg())?;
-    write_file(&files.forces_svg, &forces_figure(&result.rows).to_svg())?;
-    Ok(files)
+    out: &mut OutputDir,
+) -> Result<SimFiles, OutputError> {
+    let json = sim_json(result, scenario, controller, seed, disturbances);
+    Ok(SimFiles {
+        csv: out.write("sim.csv", sim_csv(&result.rows).as_bytes())?,
+        json: out.write("summary.json", json.as_bytes())?,
+        theta_o_svg: out.write(
+            "theta_o.svg",
+            theta_o_figure(&result.rows).to_svg().as_bytes(),
+        )?,
+        theta_s_svg: out.write(
+            "theta_s.svg",
+            theta_s_figure(&result.rows).to_svg().as_bytes(),
+        )?,
+        forces_svg: out.write(
+            "forces.svg",
+            forces_figure(&result.rows).to_svg().as_bytes(),
+        )?,
+    })
 }

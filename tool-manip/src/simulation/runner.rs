@@ -1,6 +1,7 @@
 //! One simulated trial: plant, sensors, estimator and a controller, stepped
 //! together; a row per plant step and a summary.
 
+use ipopt::StopToken;
 use serde::Serialize;
 
 use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator, ToolKinematics};
@@ -44,6 +45,9 @@ pub struct TrialConfig {
     pub post_failure_s: f64,
     /// Period of the tactile estimator's updates (default [`ESTIMATOR_PERIOD_S`]).
     pub estimator_period_s: f64,
+    /// When set (e.g. by SIGINT), the trial ends at its next plant step with
+    /// [`TrialError::Stopped`].
+    pub stop: Option<StopToken>,
 }
 
 impl TrialConfig {
@@ -66,6 +70,7 @@ impl TrialConfig {
             duration_s: None,
             post_failure_s: 5.0,
             estimator_period_s: ESTIMATOR_PERIOD_S,
+            stop: None,
         }
     }
 
@@ -140,9 +145,17 @@ pub struct TrialResult {
 }
 
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum TrialError {
     Setup(String),
-    Plant { time_s: f64, message: String },
+    Plant {
+        time_s: f64,
+        message: String,
+    },
+    /// The trial's stop token was set; it had simulated up to `time_s`.
+    Stopped {
+        time_s: f64,
+    },
 }
 
 impl std::fmt::Display for TrialError {
@@ -152,6 +165,7 @@ impl std::fmt::Display for TrialError {
             TrialError::Plant { time_s, message } => {
                 write!(f, "plant failed at t = {time_s:.2} s: {message}")
             }
+            TrialError::Stopped { time_s } => write!(f, "stopped at t = {time_s:.2} s"),
         }
     }
 }
@@ -277,6 +291,9 @@ pub fn run_trial<'a>(
     let mut last_report = None;
     for k in 0..steps {
         let t = k as f64 * c.plant.step_s;
+        if c.stop.as_ref().is_some_and(StopToken::is_stopped) {
+            return Err(TrialError::Stopped { time_s: t });
+        }
         let theta_t = plant.state().q[TOOL + 2];
         let external: Vec<ExternalForce> = c
             .pulses()
