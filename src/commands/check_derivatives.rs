@@ -46,7 +46,7 @@ pub fn run(args: &CheckDerivativesArgs) -> Result<ExitCode, CliError> {
 
 /// The guess and `points` perturbations of it, each with its own random λ ∈ [-1, 1].
 fn finite_difference_checks(scenario: &Scenario, points: usize) -> Result<bool, CliError> {
-    let mut nlp = TrajectoryNlp::new(scenario);
+    let mut nlp = TrajectoryNlp::new(scenario)?;
     let guess = nlp.initial_point_ref().to_vec();
     let mut rng = Rng::new(SEED);
     let mut all_passed = true;
@@ -70,7 +70,7 @@ fn finite_difference_checks(scenario: &Scenario, points: usize) -> Result<bool, 
 /// Ipopt's second-order test at the (unperturbed) guess of a `knots`-interval copy.
 fn ipopt_check(scenario: &Scenario, knots: usize) -> Result<bool, CliError> {
     let short = shortened(scenario, knots)?;
-    let mut nlp = TrajectoryNlp::new(&short);
+    let mut nlp = TrajectoryNlp::new(&short)?;
     let verdict = derivative_test::run(&mut nlp, Order::Second, IPOPT_TOLERANCE)
         .map_err(|e| CliError::Other(e.to_string()))?;
     print_text(&verdict_text(&verdict, short.task.knots))?;

@@ -4,7 +4,7 @@ use std::fmt::Write;
 use std::process::ExitCode;
 use std::sync::Mutex;
 
-use tool_manip::experiments::{figure4, figure5, run_figure_trials};
+use tool_manip::experiments::{figure4, figure5, run_figure_trials, trial_seeds};
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::report::{svg_to_png, OutputDir};
 use tool_manip::scenario::Scenario;
@@ -15,6 +15,8 @@ use crate::output::{print_text, run_description};
 use crate::progress::Progress;
 
 pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
+    trial_seeds(args.seed, args.trials as usize)
+        .map_err(|e| CliError::InvalidInput(format!("--seed/--trials: {e}")))?;
     let mut dir = OutputDir::create(&args.out)?;
     let scenario = Scenario::p0();
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;

@@ -1,6 +1,8 @@
 //! The closed-loop robustification flags (`RobustArgs`) as [`ClosedLoopOptions`].
 
-use tool_manip::experiments::ControllerKind;
+use tool_manip::experiments::{
+    check_closed_loop, ControllerKind, CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS,
+};
 use tool_manip::simulation::{ClosedLoopOptions, TransientGate};
 
 use crate::cli::{Controller, RobustArgs};
@@ -30,9 +32,12 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.transient_press_mm.is_some()
 }
 
-fn invalid(flag: &str, value: impl std::fmt::Display, why: &str) -> CliError {
-    CliError::InvalidInput(format!("{flag} {value}: {why}"))
+fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
+    CliError::InvalidInput(format!("{flag} {value:?}: {why}"))
 }
+
+/// Largest per-solve budget: an hour, far above any solve, and a deadline the clock can add.
+const MAX_DEADLINE_MS: u64 = 3_600_000;
 
 /// `o` with the per-solve budget of `--mpc-deadline-ms` (applied after the rate flags).
 pub fn with_deadline(
@@ -40,8 +45,12 @@ pub fn with_deadline(
     deadline_ms: Option<u64>,
 ) -> Result<ClosedLoopOptions, CliError> {
     if let Some(ms) = deadline_ms {
-        if ms == 0 {
-            return Err(invalid("--mpc-deadline-ms", ms, "must be ≥ 1"));
+        if !(1..=MAX_DEADLINE_MS).contains(&ms) {
+            return Err(invalid(
+                "--mpc-deadline-ms",
+                ms,
+                &format!("must be in [1, {MAX_DEADLINE_MS}] (an hour)"),
+            ));
         }
         o.mpc.deadline = std::time::Duration::from_millis(ms);
     }
@@ -52,13 +61,7 @@ pub fn with_deadline(
 pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOptions, CliError> {
     let mut o = base;
     if let Some(hz) = a.mpc_rate_hz {
-        if !(hz.is_finite() && hz > 0.0 && hz <= 20.0) {
-            return Err(invalid(
-                "--mpc-rate-hz",
-                hz,
-                "must be in (0, 20] (the plant steps at 20 Hz)",
-            ));
-        }
+        check_rate("--mpc-rate-hz", hz)?;
         let period = 1.0 / hz;
         o.mpc.period_s = period;
         // The budget of one solve stays below the period.
@@ -68,18 +71,16 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
             .min(std::time::Duration::from_secs_f64(0.8 * period));
     }
     if let Some(hz) = a.estimator_rate_hz {
-        if !(hz.is_finite() && hz > 0.0 && hz <= 20.0) {
-            return Err(invalid(
-                "--estimator-rate-hz",
-                hz,
-                "must be in (0, 20] (the plant steps at 20 Hz)",
-            ));
-        }
+        check_rate("--estimator-rate-hz", hz)?;
         o.estimator_period_s = 1.0 / hz;
     }
     if let Some(n) = a.mpc_horizon_knots {
-        if n < 2 {
-            return Err(invalid("--mpc-horizon-knots", n, "needs at least 2 knots"));
+        if !(2..=MAX_MPC_HORIZON_KNOTS).contains(&n) {
+            return Err(invalid(
+                "--mpc-horizon-knots",
+                n,
+                &format!("must be in [2, {MAX_MPC_HORIZON_KNOTS}]"),
+            ));
         }
         o.mpc.horizon_knots = n;
     }
@@ -147,8 +148,25 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
             "{flag} needs the transient gate (--transient-gate-deg > 0)"
         )));
     }
-    o.validate().map_err(CliError::InvalidInput)?;
+    check_closed_loop(&o).map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(o)
+}
+
+/// A rate flag inside the library's [`CLOSED_LOOP_RATE_HZ`] (checked here first because the
+/// period it gives sets a solve budget).
+fn check_rate(flag: &str, hz: f64) -> Result<(), CliError> {
+    if CLOSED_LOOP_RATE_HZ.contains(&hz) {
+        return Ok(());
+    }
+    Err(invalid(
+        flag,
+        hz,
+        &format!(
+            "must be in [{}, {}] Hz (the plant steps at 20 Hz)",
+            CLOSED_LOOP_RATE_HZ.start(),
+            CLOSED_LOOP_RATE_HZ.end()
+        ),
+    ))
 }
 
 /// The checks that need the scenario: the friction margin must leave friction at B.

@@ -79,14 +79,12 @@ fn trial_config(
         .tactile_faults
         .validate()
         .map_err(|e| CliError::InvalidInput(e.to_string()))?;
-    if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(CliError::InvalidInput(format!(
-                "--duration {d}: must be a positive number of seconds"
-            )));
-        }
-        config.duration_s = Some(d);
-    }
+    config.duration_s = args.duration;
+    // The plan will last knots × period; everything the run would trip over is checked now.
+    let plan_duration_s = scenario.task.knots as f64 * scenario.task.knot_period_s;
+    config
+        .check(plan_duration_s)
+        .map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(config)
 }
 

@@ -38,7 +38,7 @@ struct Sample {
 fn cold_once(s: &Scenario, opts: &PlannerOptions) -> Sample {
     let mut solver = Solver::new().unwrap();
     opts.apply(&mut solver).unwrap();
-    let mut nlp = TrajectoryNlp::new(s);
+    let mut nlp = TrajectoryNlp::new(s).expect("valid scenario");
     let t0 = Instant::now();
     let plan = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();
     let st = &plan.stats;
@@ -154,7 +154,7 @@ fn resolve_savings(s: &Scenario, opts: &PlannerOptions, repeats: usize) {
     for _ in 0..repeats {
         let mut solver = Solver::new().unwrap();
         opts.apply(&mut solver).unwrap();
-        let mut nlp = TrajectoryNlp::new(s);
+        let mut nlp = TrajectoryNlp::new(s).expect("valid scenario");
         for out in [&mut first, &mut again] {
             let t0 = Instant::now();
             let plan = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();

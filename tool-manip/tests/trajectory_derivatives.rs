@@ -35,12 +35,12 @@ fn perturbed(x0: &[f64], seed: u64) -> Vec<f64> {
 
 #[test]
 fn pattern_sizes_match_model_md() {
-    let t1 = TrajectoryNlp::new(&Scenario::p0());
+    let t1 = TrajectoryNlp::new(&Scenario::p0()).expect("valid scenario");
     assert_eq!(t1.num_variables(), 1449);
     assert_eq!(t1.num_constraints(), 2574);
     assert_eq!(t1.jacobian_sparsity().nnz(), 8046);
     assert_eq!(t1.hessian_sparsity().unwrap().nnz(), 1932);
-    let t2 = TrajectoryNlp::new(&scenario(&["tool=\"T2\""]));
+    let t2 = TrajectoryNlp::new(&scenario(&["tool=\"T2\""])).expect("valid scenario");
     assert_eq!(t2.jacobian_sparsity().nnz(), 8207);
 }
 
@@ -64,7 +64,7 @@ fn derivatives_match_finite_differences_for_every_tool() {
         ],
     ];
     for (c, sets) in cases.iter().enumerate() {
-        let mut nlp = TrajectoryNlp::new(&scenario(sets));
+        let mut nlp = TrajectoryNlp::new(&scenario(sets)).expect("valid scenario");
         let m = nlp.num_constraints();
         for point in 0..3 {
             let x = perturbed(nlp.initial_point_ref(), 10 * c as u64 + point);
@@ -94,7 +94,7 @@ fn ipopt_second_order_derivative_test_reports_no_error() {
             "grasp.moment_max_nm=0.03",
         ],
     ] {
-        let mut nlp = TrajectoryNlp::new(&scenario(sets));
+        let mut nlp = TrajectoryNlp::new(&scenario(sets)).expect("valid scenario");
         let report = derivative_test::run(&mut nlp, Order::Second, 1e-5).unwrap();
         assert!(report.passed(), "{sets:?}: {report:?}");
     }

@@ -11,7 +11,7 @@ use crate::simulation::{parse_disturbance, TrialConfig, TrialError, TrialResult,
 
 use super::calibration::knock_spec;
 use super::parallel::parallel_map;
-use super::trial::{run_controller, ControllerKind};
+use super::trial::{run_controller, trial_seeds, ControllerKind};
 
 /// Plot every n-th step (0.25 s).
 const STRIDE: usize = 5;
@@ -38,6 +38,7 @@ pub fn run_figure_trials(
     workers: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<FigureTrials, TrialError> {
+    trial_seeds(base_seed, trials)?;
     let at_40 = knock_spec(40.0, d2_knock_n[0]);
     let at_150 = knock_spec(150.0, d2_knock_n[1]);
     let conditions = [

@@ -22,4 +22,7 @@ pub use table2::{
     table2_markdown, trial_config, Cell, CellResult, Table2, Table2Config, Table2Controller,
     Table2Error, Table2Header, TrialOutcome, CELL_NAMES,
 };
-pub use trial::{run_closed_loop, run_controller, ControllerKind};
+pub use trial::{
+    check_closed_loop, run_closed_loop, run_controller, trial_seeds, ControllerKind,
+    CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS,
+};

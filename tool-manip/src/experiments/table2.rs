@@ -17,7 +17,7 @@ use crate::simulation::{parse_disturbance, TrialConfig, TrialError, TrialSummary
 use super::calibration::knock_spec;
 use super::interval::wilson_95;
 use super::parallel::parallel_map;
-use super::trial::{run_closed_loop, run_controller, ControllerKind};
+use super::trial::{run_closed_loop, run_controller, trial_seeds, ControllerKind};
 use crate::simulation::ClosedLoopOptions;
 
 #[derive(Clone, Debug, Serialize)]
@@ -204,7 +204,7 @@ impl Table2Config {
         if self.controllers.is_empty() {
             return Err(Table2Error::Empty("controllers"));
         }
-        if self.base_seed.checked_add(self.trials as u64 - 1).is_none() {
+        if trial_seeds(self.base_seed, self.trials).is_err() {
             return Err(Table2Error::SeedOverflow {
                 base_seed: self.base_seed,
                 trials: self.trials,

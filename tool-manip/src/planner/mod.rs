@@ -8,4 +8,4 @@ mod trajectory_nlp;
 pub use initial_guess::initial_guess;
 pub use plan::{knot_limits, plan, screen, solve, worst_rows, Plan, PlanError, RowViolation};
 pub use solver_options::PlannerOptions;
-pub use trajectory_nlp::{TrajectoryCost, TrajectoryNlp};
+pub use trajectory_nlp::{InitialPointError, TrajectoryCost, TrajectoryNlp};

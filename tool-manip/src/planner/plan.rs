@@ -128,7 +128,7 @@ pub fn plan(s: &Scenario, options: &PlannerOptions) -> Result<Plan, PlanError> {
     options
         .apply(&mut solver)
         .map_err(|e| PlanError::Ipopt(e.to_string()))?;
-    let mut nlp = TrajectoryNlp::new(s);
+    let mut nlp = TrajectoryNlp::new(s).map_err(PlanError::Scenario)?;
     solve(&mut solver, &mut nlp, s.task.knot_period_s)
 }
 

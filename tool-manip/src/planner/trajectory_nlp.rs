@@ -12,7 +12,7 @@ use crate::mechanics::chain::{
     chain_rate_jacobian_values, chain_rate_rows, RATE_NNZ, RATE_ROWS, RATE_VARS,
 };
 use crate::mechanics::{KnotModel, NR, NV, TH_O, TH_T, U_X, U_Y};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 
 use super::initial_guess::initial_guess;
 
@@ -54,9 +54,30 @@ pub struct TrajectoryNlp {
     hess_u_y: usize,
 }
 
+/// A starting point whose length is not the problem's number of variables.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InitialPointError {
+    pub expected: usize,
+    pub got: usize,
+}
+
+impl std::fmt::Display for InitialPointError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "initial point has {} values, the problem {} variables",
+            self.got, self.expected
+        )
+    }
+}
+
+impl std::error::Error for InitialPointError {}
+
 impl TrajectoryNlp {
-    /// Builds the problem for a validated scenario.
-    pub fn new(s: &Scenario) -> Self {
+    /// Builds the problem for `s`, which is validated first (a horizon of `usize::MAX` knots
+    /// is an error, not an allocation failure).
+    pub fn new(s: &Scenario) -> Result<Self, ScenarioError> {
+        s.validate()?;
         let model = KnotModel::new(&s.model_params());
         let knots = s.task.knots + 1;
         let cost = TrajectoryCost {
@@ -71,7 +92,7 @@ impl TrajectoryNlp {
                 .hessian_index(i, j)
                 .expect("cost entries are in the knot pattern")
         };
-        Self {
+        Ok(Self {
             knot_nnz: model.jacobian_structure().len(),
             hess_theta_o: hess_index(TH_O, TH_O),
             hess_u_x: hess_index(U_X, U_X),
@@ -84,7 +105,7 @@ impl TrajectoryNlp {
             x_u,
             g_l,
             g_u,
-        }
+        })
     }
 
     pub fn knots(&self) -> usize {
@@ -105,9 +126,15 @@ impl TrajectoryNlp {
         (&self.x_l, &self.x_u)
     }
     /// Replaces the starting point (e.g. a perturbed guess).
-    pub fn set_initial_point(&mut self, x0: Vec<f64>) {
-        assert_eq!(x0.len(), self.x0.len(), "initial point length");
+    pub fn set_initial_point(&mut self, x0: Vec<f64>) -> Result<(), InitialPointError> {
+        if x0.len() != self.x0.len() {
+            return Err(InitialPointError {
+                expected: self.x0.len(),
+                got: x0.len(),
+            });
+        }
         self.x0 = x0;
+        Ok(())
     }
     pub fn initial_point_ref(&self) -> &[f64] {
         &self.x0

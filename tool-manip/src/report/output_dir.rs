@@ -115,6 +115,7 @@ impl OutputDir {
         if let Some(parent) = staging.parent() {
             fs::create_dir_all(parent).map_err(|e| OutputError::io(parent, e))?;
         }
+        remove_stale_siblings(target);
         // A staging directory left by a killed run with the same pid is stale.
         let _ = fs::remove_dir_all(&staging);
         fs::create_dir(&staging).map_err(|e| OutputError::io(&staging, e))?;
@@ -259,6 +260,32 @@ fn sibling(target: &Path, what: &str) -> PathBuf {
     match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.join(hidden),
         _ => PathBuf::from(hidden),
+    }
+}
+
+/// Removes `.NAME.staging-PID` and `.NAME.old-PID` directories of processes that no longer
+/// run (killed mid-write: SIGKILL, a file-size limit), so they do not pile up.
+fn remove_stale_siblings(target: &Path) {
+    let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return;
+    };
+    let parent = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    let Ok(entries) = fs::read_dir(&parent) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let pid = ["staging", "old"]
+            .iter()
+            .find_map(|what| file.strip_prefix(&format!(".{name}.{what}-")))
+            .and_then(|pid| pid.parse::<u32>().ok());
+        let alive = |pid: u32| Path::new(&format!("/proc/{pid}")).exists();
+        if pid.is_some_and(|pid| pid != std::process::id() && !alive(pid)) {
+            let _ = fs::remove_dir_all(entry.path());
+        }
     }
 }
 

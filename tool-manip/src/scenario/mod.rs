@@ -40,7 +40,7 @@ pub use keys::{keys, keys_markdown, KeyDoc};
 pub use sections::{
     BoundsSection, FloorSection, GraspSection, ObjectSection, TaskSection, ToolSection,
 };
-pub use validate::MAX_KNOTS;
+pub use validate::{MAX_KNOTS, MAX_PLAN_DURATION_S};
 
 use input::ScenarioInput;
 

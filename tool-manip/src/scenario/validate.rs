@@ -9,12 +9,50 @@ use super::Scenario;
 /// Largest accepted `task.knots`: far beyond any useful horizon, it stops absurd allocations.
 pub const MAX_KNOTS: usize = 100_000;
 
+/// Longest accepted plan, `task.knots × task.knot_period_s` (an hour; P0 lasts 200 s).
+pub const MAX_PLAN_DURATION_S: f64 = 3600.0;
+
+/// Physical limits of each scalar (every element of a vector key): a tabletop scene of a robot
+/// pushing a box. Far outside them the model means nothing, and the solver and the plant lose
+/// precision (a pivot 100 km from the origin) or allocate without bound (a huge knot period).
+/// `(key, lowest, highest)`, inclusive; signs are checked separately.
+const LIMITS: [(&str, f64, f64); 25] = [
+    ("object.width_m", 0.0, 1.0),
+    ("object.height_m", 0.0, 1.0),
+    ("object.mass_kg", 0.0, 10.0),
+    ("object.com_m", -1.0, 1.0),
+    ("object.vertex_rho", 0.0, 100.0),
+    ("object.pivot_m", -1.0, 1.0),
+    ("tool.mass_kg", 0.0, 10.0),
+    ("tool.grasp_m", -1.0, 1.0),
+    ("tool.com_m", -1.0, 1.0),
+    ("tool.gamma_rad", -FRAC_PI_4, FRAC_PI_4),
+    ("tool.mu", 0.0, 2.0),
+    ("tool.tip_width_m", 0.0, 0.2),
+    ("tool.length_m", 0.0, 1.0),
+    ("tool.pad_length_m", 0.0, 0.2),
+    ("floor.mu", 0.0, 2.0),
+    ("grasp.theta_s_rad", -FRAC_PI_4, FRAC_PI_4),
+    ("grasp.u_max_n", 0.0, 1000.0),
+    ("grasp.moment_max_nm", 0.0, 10.0),
+    ("task.rate_theta_o_rad", 0.0, FRAC_PI_4),
+    ("task.rate_theta_t_rad", 0.0, FRAC_PI_4),
+    ("task.q_o", 0.0, 1e6),
+    // A force weight far above the tracking weight leaves Ipopt a badly scaled problem that
+    // it iterates on for minutes (r = 1e300); 1e-6 keeps R positive definite in practice.
+    ("task.r", 1e-6, 1e4),
+    ("task.knot_period_s", 0.05, 60.0),
+    ("bounds.f_max_n", 0.0, 1000.0),
+    ("bounds.theta_o_margin_rad", 0.0, FRAC_PI_4),
+];
+
 /// Slack for boundary comparisons of values that went through decimal text.
 const ANGLE_TOL_RAD: f64 = 1e-9;
 
 pub(crate) fn validate(s: &Scenario) -> Result<(), ScenarioError> {
     check_finite(s)?;
     check_signs(s)?;
+    check_limits(s)?;
     check_ranges(s)?;
     check_start(s)?;
     check_reachable(s)
@@ -93,11 +131,33 @@ fn check_signs(s: &Scenario) -> Result<(), ScenarioError> {
         .try_for_each(|(field, value, sign)| sign.check(field, value))
 }
 
+fn check_limits(s: &Scenario) -> Result<(), ScenarioError> {
+    for (field, value) in s.numbers() {
+        let Some(&(_, low, high)) = LIMITS.iter().find(|(key, ..)| *key == field) else {
+            continue;
+        };
+        if !(low..=high).contains(&value) {
+            let reason = format!("must be in [{low:?}, {high:?}] (physical limit), got {value:?}");
+            return Err(ScenarioError::invalid(field, reason));
+        }
+    }
+    Ok(())
+}
+
 fn check_ranges(s: &Scenario) -> Result<(), ScenarioError> {
     let knots = s.task.knots;
     if !(2..=MAX_KNOTS).contains(&knots) {
         let reason = format!("must be in [2, {MAX_KNOTS}], got {knots}");
         return Err(ScenarioError::invalid("task.knots", reason));
+    }
+    let duration = knots as f64 * s.task.knot_period_s;
+    if duration > MAX_PLAN_DURATION_S {
+        let reason = format!(
+            "the plan would last task.knots × task.knot_period_s = {knots} × {} = {duration} s, \
+             above {MAX_PLAN_DURATION_S} s",
+            s.task.knot_period_s
+        );
+        return Err(ScenarioError::invalid("task.knot_period_s", reason));
     }
     let kappa = s.bounds.kappa_rad;
     if !(kappa > 0.0 && kappa < FRAC_PI_4) {
@@ -208,6 +268,34 @@ mod tests {
             failing_field(|s| s.bounds.f_max_n = f64::INFINITY),
             "bounds.f_max_n"
         );
+    }
+
+    #[test]
+    fn values_outside_their_physical_limits_name_their_field() {
+        assert_eq!(
+            failing_field(|s| s.object.pivot_m = [1e5, 0.0]),
+            "object.pivot_m"
+        );
+        assert_eq!(
+            failing_field(|s| s.tool.tip_width_m = 1e9),
+            "tool.tip_width_m"
+        );
+        assert_eq!(failing_field(|s| s.task.r = 1e300), "task.r");
+        for period in [1e300, 1e-300, 0.04] {
+            assert_eq!(
+                failing_field(|s| s.task.knot_period_s = period),
+                "task.knot_period_s"
+            );
+        }
+        // Each period is allowed, but 160 knots of 30 s last longer than an hour.
+        assert_eq!(
+            failing_field(|s| s.task.knot_period_s = 30.0),
+            "task.knot_period_s"
+        );
+        let mut s = Scenario::p0();
+        s.object.pivot_m = [1.0, 0.0];
+        s.task.knot_period_s = 0.05;
+        assert!(s.validate().is_ok(), "the limits themselves are allowed");
     }
 
     #[test]

@@ -12,9 +12,17 @@
 //! Several may be combined.
 
 use std::f64::consts::PI;
+use std::ops::RangeInclusive;
 
 use crate::plant::{Body, ExternalForce};
 use crate::scenario::Scenario;
+
+/// Largest initial in-grasp rotation: the pads still hold the tool (Table II uses ≤ 15°).
+pub const MAX_SLIP_DEG: f64 = 60.0;
+/// Largest pulse peak: P0's contact force bound F_max (Disturbance 2 is about 1 N).
+pub const MAX_PULSE_N: f64 = 50.0;
+/// Pulse durations: at least one plant step (0.05 s), so that the pulse acts at all.
+pub const PULSE_DURATION_S: RangeInclusive<f64> = 0.05..=10.0;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Disturbance {
@@ -95,7 +103,16 @@ pub fn parse(spec: &str, s: &Scenario) -> Result<Disturbance, DisturbanceError> 
             let value = parts
                 .next()
                 .ok_or_else(|| fail("expected slip:<angle>deg"))?;
+            if let Some(junk) = parts.next() {
+                return Err(fail(&format!("unexpected `:{junk}` after the angle")));
+            }
             let theta = parse_angle(value).ok_or_else(|| fail("angle must end in deg or rad"))?;
+            if theta.to_degrees().abs() > MAX_SLIP_DEG {
+                return Err(fail(&format!(
+                    "|angle| must be at most {MAX_SLIP_DEG}° (the grasp holds the tool), got {:?}°",
+                    theta.to_degrees()
+                )));
+            }
             Ok(Disturbance::InitialSlip {
                 theta_s0_rad: theta,
             })
@@ -133,10 +150,15 @@ fn pulse(kind: &str, body: Body, fields: &[&str], s: &Scenario) -> Result<ForceP
         direction: [1.0, 0.0],
         point_body_m: default_point(body, s),
     };
+    let mut seen: Vec<&str> = Vec::new();
     for field in fields {
         let (key, value) = field
             .split_once('=')
             .ok_or(format!("`{field}` is not key=value"))?;
+        if seen.contains(&key) {
+            return Err(format!("`{key}` is given twice"));
+        }
+        seen.push(key);
         let num = || {
             value
                 .parse::<f64>()
@@ -147,7 +169,7 @@ fn pulse(kind: &str, body: Body, fields: &[&str], s: &Scenario) -> Result<ForceP
         match key {
             "t" => p.start_s = num()?,
             "F" => p.peak_n = num()?,
-            "T" => p.duration_s = num()?.max(0.0),
+            "T" => p.duration_s = num()?,
             "dir" if kind == "push" => {
                 let a = num()?.to_radians();
                 p.direction = [a.cos(), a.sin()];
@@ -164,10 +186,49 @@ fn pulse(kind: &str, body: Body, fields: &[&str], s: &Scenario) -> Result<ForceP
     if p.start_s.is_nan() || p.peak_n.is_nan() {
         return Err("needs t=<s> and F=<N>".into());
     }
-    if p.duration_s <= 0.0 {
-        return Err("T must be > 0".into());
-    }
+    check_pulse(&p)?;
     Ok(p)
+}
+
+/// The limits of a pulse that do not depend on the run's length (see
+/// [`Disturbance::check_inside`] for those that do).
+fn check_pulse(p: &ForcePulse) -> Result<(), String> {
+    if p.start_s < 0.0 {
+        return Err(format!(
+            "t = {:?} s: must be ≥ 0 (the run starts at 0)",
+            p.start_s
+        ));
+    }
+    if !(p.peak_n.abs() <= MAX_PULSE_N && p.peak_n != 0.0) {
+        return Err(format!(
+            "F = {:?} N: must be non-zero and at most {MAX_PULSE_N} N in size",
+            p.peak_n
+        ));
+    }
+    if !PULSE_DURATION_S.contains(&p.duration_s) {
+        return Err(format!(
+            "T = {:?} s: must be in [{}, {}] s (at least one plant step)",
+            p.duration_s,
+            PULSE_DURATION_S.start(),
+            PULSE_DURATION_S.end()
+        ));
+    }
+    Ok(())
+}
+
+impl Disturbance {
+    /// Checks that the disturbance acts inside a run of `duration_s` seconds: a pulse must
+    /// start and end before the run does (one at t = 1e9 would silently do nothing).
+    pub(crate) fn check_inside(&self, duration_s: f64) -> Result<(), String> {
+        match self {
+            Disturbance::InitialSlip { .. } => Ok(()),
+            Disturbance::Push(p) if p.start_s + p.duration_s <= duration_s => Ok(()),
+            Disturbance::Push(p) => Err(format!(
+                "the pulse at t = {:?} s lasting {:?} s ends after the run ({duration_s} s)",
+                p.start_s, p.duration_s
+            )),
+        }
+    }
 }
 
 fn tool_axis(s: &Scenario) -> [f64; 2] {
@@ -186,15 +247,23 @@ fn default_point(body: Body, s: &Scenario) -> [f64; 2] {
     }
 }
 
+/// The application point: on the tool's axis between tip and end, or on or inside the box.
 fn point(value: &str, body: Body, s: &Scenario) -> Result<[f64; 2], String> {
     let nums: Result<Vec<f64>, _> = value.split(',').map(str::parse::<f64>).collect();
     let nums = nums.map_err(|_| "`at` needs numbers".to_owned())?;
+    let (w, h, length) = (s.object.width_m, s.object.height_m, s.tool.length_m);
     match (body, nums.as_slice()) {
-        (Body::Tool, [d]) => {
+        (Body::Tool, [d]) if (0.0..=length).contains(d) => {
             let a = tool_axis(s);
             Ok([d * a[0], d * a[1]])
         }
-        (Body::Object, [x, y]) => Ok([*x, *y]),
+        (Body::Tool, [d]) => Err(format!(
+            "`at` = {d:?}: must be in [0, {length}] m behind the tip (tool.length_m)"
+        )),
+        (Body::Object, [x, y]) if (0.0..=w).contains(x) && (0.0..=h).contains(y) => Ok([*x, *y]),
+        (Body::Object, [x, y]) => Err(format!(
+            "`at` = ({x:?}, {y:?}): must lie on the box, [0, {w}] × [0, {h}] m in Σ_O"
+        )),
         _ => Err("`at` is <d> behind the tip for the tool, <x>,<y> in Σ_O for the object".into()),
     }
 }
@@ -241,8 +310,32 @@ mod tests {
             "knock:tool:t=1:F=x",
             "push:object:t=1:F=1:T=0",
             "wobble",
+            "slip:10deg:junk",
+            "slip:1e9deg",
+            "push:object:t=10:F=1:at=nan,nan",
+            "push:object:t=10:F=1:at=inf,0",
+            "push:object:t=10:F=1:at=0.5,0.05",
+            "knock:tool:t=10:F=1:at=nan",
+            "knock:tool:t=10:F=1:at=2",
+            "push:object:t=-5:F=1",
+            "push:object:t=5:F=1e300",
+            "push:object:t=5:F=0",
+            "push:object:t=5:F=1:T=1e-300",
+            "push:object:t=5:F=1:t=6",
         ] {
             assert!(parse(bad, &s).is_err(), "{bad}");
         }
+        let late = parse("push:object:t=1e9:F=1", &s).unwrap();
+        assert!(late.check_inside(200.0).is_err());
+        assert_eq!(
+            parse("push:object:t=199.5:F=1", &s)
+                .unwrap()
+                .check_inside(200.0),
+            Ok(())
+        );
+        assert!(parse("push:object:t=199.6:F=1", &s)
+            .unwrap()
+            .check_inside(200.0)
+            .is_err());
     }
 }

@@ -10,10 +10,13 @@ mod runner;
 
 pub use closed_loop::{ClosedLoopController, ClosedLoopOptions, TransientGate};
 pub use controller::{Controller, Sensed, SolveRecord};
-pub use disturbance::{parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse};
+pub use disturbance::{
+    parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse, MAX_PULSE_N,
+    MAX_SLIP_DEG, PULSE_DURATION_S,
+};
 pub use open_loop::{knot_gripper_pose, OpenLoopController};
 pub use reference::Reference;
 pub use runner::{
     run_open_loop, run_trial, TrialConfig, TrialError, TrialResult, TrialRow, TrialSummary,
-    ESTIMATOR_PERIOD_S, SUCCESS_TOLERANCE_RAD,
+    ESTIMATOR_PERIOD_S, MAX_TRIAL_S, SUCCESS_TOLERANCE_RAD,
 };

@@ -22,9 +22,12 @@ impl Reference {
         self.knot_period_s * (self.knots.len().saturating_sub(1)) as f64
     }
 
-    /// The interpolated knot at `time_s`.
+    /// The interpolated knot at `time_s` (NaN for a plan without knots, which
+    /// [`super::run_trial`] refuses up front).
     pub fn at(&self, time_s: f64) -> [f64; NV] {
-        let last = self.knots.len() - 1;
+        let Some(last) = self.knots.len().checked_sub(1) else {
+            return [f64::NAN; NV];
+        };
         let s = (time_s / self.knot_period_s).clamp(0.0, last as f64);
         let k = (s.floor() as usize).min(last.saturating_sub(1));
         let w = (s - k as f64).clamp(0.0, 1.0);

@@ -18,7 +18,7 @@ use crate::sensors::{
 };
 
 use super::controller::{Controller, Sensed, SolveRecord};
-use super::disturbance::{Disturbance, ForcePulse};
+use super::disturbance::{Disturbance, ForcePulse, MAX_SLIP_DEG};
 use super::open_loop::OpenLoopController;
 use super::reference::Reference;
 
@@ -26,6 +26,9 @@ use super::reference::Reference;
 pub const ESTIMATOR_PERIOD_S: f64 = 0.5;
 /// Success needs |θ_O(T) − θ_O,g| below this (MODEL.md §3.6).
 pub const SUCCESS_TOLERANCE_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Longest simulated trial (an hour; P0's plan lasts 200 s). Rows are kept in memory.
+pub const MAX_TRIAL_S: f64 = 3600.0;
 
 #[derive(Clone, Debug)]
 pub struct TrialConfig {
@@ -72,6 +75,48 @@ impl TrialConfig {
             estimator_period_s: ESTIMATOR_PERIOD_S,
             stop: None,
         }
+    }
+
+    /// Checks everything the run would trip over, for a plan lasting `plan_duration_s`; returns
+    /// the simulated duration. Called by [`run_trial`]; callers that plan first (the CLI) call
+    /// it before planning, with the duration the scenario's plan will have.
+    pub fn check(&self, plan_duration_s: f64) -> Result<f64, TrialError> {
+        let step = self.plant.step_s;
+        if !(step.is_finite() && step > 0.0) {
+            return Err(invalid("plant.step_s", format!("must be > 0, got {step}")));
+        }
+        let duration = self.duration_s.unwrap_or(plan_duration_s);
+        if !(duration >= step && duration <= MAX_TRIAL_S) {
+            return Err(invalid(
+                "duration_s",
+                format!("{duration:?} s: must be in [{step}, {MAX_TRIAL_S}] s"),
+            ));
+        }
+        let period = self.estimator_period_s;
+        if !(period >= step && period <= MAX_TRIAL_S) {
+            return Err(invalid(
+                "estimator_period_s",
+                format!("{period:?} s: must be in [{step}, {MAX_TRIAL_S}] s"),
+            ));
+        }
+        if !(self.post_failure_s >= 0.0 && self.post_failure_s <= MAX_TRIAL_S) {
+            return Err(invalid(
+                "post_failure_s",
+                format!("{} s: must be in [0, {MAX_TRIAL_S}] s", self.post_failure_s),
+            ));
+        }
+        for d in &self.disturbances {
+            d.check_inside(duration)
+                .map_err(|reason| invalid("disturbance", reason))?;
+        }
+        let slip_deg = self.initial_slip_rad().to_degrees();
+        if !(-MAX_SLIP_DEG..=MAX_SLIP_DEG).contains(&slip_deg) {
+            return Err(invalid(
+                "disturbance",
+                format!("the initial slips add up to {slip_deg}°, above {MAX_SLIP_DEG}°"),
+            ));
+        }
+        Ok(duration)
     }
 
     fn initial_slip_rad(&self) -> f64 {
@@ -148,6 +193,11 @@ pub struct TrialResult {
 #[non_exhaustive]
 pub enum TrialError {
     Setup(String),
+    /// A value of the trial or the plan outside its limits, found before the run starts.
+    Invalid {
+        what: &'static str,
+        reason: String,
+    },
     Plant {
         time_s: f64,
         message: String,
@@ -162,6 +212,7 @@ impl std::fmt::Display for TrialError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             TrialError::Setup(m) => write!(f, "trial setup: {m}"),
+            TrialError::Invalid { what, reason } => write!(f, "invalid {what}: {reason}"),
             TrialError::Plant { time_s, message } => {
                 write!(f, "plant failed at t = {time_s:.2} s: {message}")
             }
@@ -171,6 +222,29 @@ impl std::fmt::Display for TrialError {
 }
 
 impl std::error::Error for TrialError {}
+
+fn invalid(what: &'static str, reason: String) -> TrialError {
+    TrialError::Invalid { what, reason }
+}
+
+/// A plan the trial can follow: at least two knots, a finite positive period, finite values.
+fn check_plan(plan: &Plan) -> Result<(), TrialError> {
+    if plan.knots.len() < 2 {
+        let reason = format!("needs at least 2 knots, has {}", plan.knots.len());
+        return Err(invalid("plan", reason));
+    }
+    let period = plan.knot_period_s;
+    if !(period.is_finite() && period > 0.0) {
+        return Err(invalid(
+            "plan",
+            format!("knot period {period} s must be > 0"),
+        ));
+    }
+    if plan.knots.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(invalid("plan", "has non-finite knot values".into()));
+    }
+    Ok(())
+}
 
 fn setup<E: std::fmt::Display>(e: E) -> TrialError {
     TrialError::Setup(e.to_string())
@@ -269,21 +343,16 @@ pub fn run_trial<'a>(
     c: &TrialConfig,
     make: impl FnOnce(&Scenario, Reference, [f64; 3]) -> Result<Box<dyn Controller + 'a>, TrialError>,
 ) -> Result<TrialResult, TrialError> {
+    check_plan(plan)?;
     let reference = Reference::new(plan);
+    let duration = c.check(reference.duration_s())?;
     let theta_s0 = c.initial_slip_rad();
     let start = initial_state(&c.plant_scenario, plan.knots[0][TH_G], theta_s0);
     let start_gripper: [f64; 3] = std::array::from_fn(|i| start.q[GRIPPER + i]);
-    if !(c.estimator_period_s.is_finite() && c.estimator_period_s > 0.0) {
-        return Err(setup(format!(
-            "estimator_period_s = {} must be > 0",
-            c.estimator_period_s
-        )));
-    }
     let mut plant = Plant::new(&c.plant_scenario, &c.plant, start).map_err(setup)?;
     let mut controller = make(nominal, reference.clone(), start_gripper)?;
     let mut perception = Perception::new(c, nominal)?;
     let mut monitor = FailureMonitor::new(plant.pivot_a_m());
-    let duration = c.duration_s.unwrap_or(reference.duration_s());
     let steps = (duration / c.plant.step_s).round() as usize;
     let goal = nominal.task.goal_theta_o_rad;
     let mut rows = Vec::with_capacity(steps);
