@@ -52,7 +52,7 @@ pub fn with_deadline(
                 &format!("must be in [1, {MAX_DEADLINE_MS}] (an hour)"),
             ));
         }
-        o.mpc.deadline = std::time::Duration::from_millis(ms);
+        o.mpc.deadline = Some(std::time::Duration::from_millis(ms));
     }
     Ok(o)
 }
@@ -64,11 +64,11 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         check_rate("--mpc-rate-hz", hz)?;
         let period = 1.0 / hz;
         o.mpc.period_s = period;
-        // The budget of one solve stays below the period.
+        // A wall-clock budget, if any, stays below the period.
         o.mpc.deadline = o
             .mpc
             .deadline
-            .min(std::time::Duration::from_secs_f64(0.8 * period));
+            .map(|d| d.min(std::time::Duration::from_secs_f64(0.8 * period)));
     }
     if let Some(hz) = a.estimator_rate_hz {
         check_rate("--estimator-rate-hz", hz)?;

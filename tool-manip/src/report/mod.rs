@@ -28,6 +28,8 @@ pub use output_dir::{OutputDir, OutputError, MANIFEST};
 pub use plan_files::{plan_csv, plan_json, write_plan_files, PlanFiles, PLAN_CSV_HEADER};
 pub use plan_plot::plan_figure;
 pub use png::svg_to_png;
-pub use sim_files::{sim_csv, write_sim_files, SimFiles, SIM_CSV_HEADER};
+pub use sim_files::{
+    sim_csv, timing_csv, write_sim_files, SimFiles, SIM_CSV_HEADER, TIMING_CSV_HEADER,
+};
 pub use svg::{Figure, Panel, Series};
 pub use ticks::Axis;
