@@ -95,7 +95,8 @@ pub struct PlanArgs {
 
 #[derive(Debug, Args)]
 pub struct CatalogArgs {
-    /// Directory for catalog.csv and catalog.md (created if missing).
+    /// Directory for catalog.csv, catalog.md and journal.jsonl (while running, the journal
+    /// is DIR.journal.jsonl beside it).
     #[arg(long, value_name = "DIR", default_value = "out/catalog")]
     pub out: PathBuf,
     #[command(flatten)]
@@ -109,6 +110,8 @@ pub struct CatalogArgs {
     /// Floors to sweep, comma-separated catalogue ids (default: all, S1..S5).
     #[arg(long, value_name = "IDS", value_delimiter = ',')]
     pub floors: Vec<String>,
+    #[command(flatten)]
+    pub journal: JournalArgs,
 }
 
 #[derive(Debug, Args)]
@@ -255,7 +258,8 @@ pub enum ExperimentCommand {
     /// The sweep that sets Disturbance 2's size: open-loop runs under knocks of growing size.
     CalibrateD2(CalibrateArgs),
     /// Combine the journals of `table2 --shard I/N` runs into the table2.json and table2.md
-    /// that one unsharded run would have written (byte for byte).
+    /// that one unsharded run would have written (byte for byte); also the journals of
+    /// `catalog --shard I/N` runs into catalog.csv and catalog.md.
     Merge(MergeArgs),
 }
 

@@ -234,7 +234,8 @@ fn a_new_run_replaces_the_old_one_whole_with_a_manifest() {
             "summary.json",
             "theta_o.svg",
             "theta_s.svg",
-            "forces.svg"
+            "forces.svg",
+            "timing.csv"
         ]
     );
     for (name, bytes) in &files {
@@ -251,7 +252,7 @@ fn a_new_run_replaces_the_old_one_whole_with_a_manifest() {
     assert_eq!(entries, ["D"], "no staging directory is left");
 }
 
-/// A small open-loop Table II (deterministic enough to compare across runs once the solver is).
+/// A small open-loop Table II (fast; its outcomes are the same bytes run to run).
 fn table2_args(trials: &str, out: &str) -> Vec<String> {
     [
         "experiment",
@@ -403,4 +404,51 @@ fn sigint_keeps_finished_trials_and_resume_does_not_redo_them() {
     let mut jobs: Vec<u64> = after.iter().map(|r| r["job"].as_u64().unwrap()).collect();
     jobs.sort();
     assert_eq!(jobs, (0..300).collect::<Vec<u64>>());
+}
+
+#[test]
+fn catalog_shards_merge_into_the_rows_of_one_sweep() {
+    let scratch = Scratch::new("catalog-shards");
+    let sweep = [
+        "catalog",
+        "--objects",
+        "O1,O2",
+        "--tools",
+        "T1",
+        "--floors",
+        "S1,S3",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args = sweep.to_vec();
+        args.extend(extra);
+        let out = run_in(scratch.path(), &args);
+        assert_exit(&out, 0);
+    };
+    run(&["--out", "whole"]);
+    run(&["--shard", "0/2", "--out", "a"]);
+    run(&["--shard", "1/2", "--out", "b"]);
+    let out = run_in(
+        scratch.path(),
+        &["experiment", "merge", "a", "b", "--out", "m"],
+    );
+    assert_exit(&out, 0);
+    assert!(
+        stdout(&out).contains("4 combinations: 1 planned / 3 refused"),
+        "{}",
+        stdout(&out)
+    );
+    // Everything but the wall time of each plan (column 8) is the same.
+    let rows = |dir: &str| -> Vec<String> {
+        std::fs::read_to_string(scratch.path().join(dir).join("catalog.csv"))
+            .unwrap()
+            .lines()
+            .map(|l| {
+                let mut f: Vec<&str> = l.splitn(9, ',').collect();
+                f.remove(7);
+                f.join(",")
+            })
+            .collect()
+    };
+    assert_eq!(rows("whole"), rows("m"));
+    assert_eq!(rows("m").len(), 5, "header and four combinations");
 }

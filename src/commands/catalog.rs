@@ -1,7 +1,11 @@
 //! `catalog`: plan every selected object × tool × floor and classify each outcome.
 //!
 //! Runs sequentially: Ipopt (Debian's MUMPS) is serialised by a process-wide lock anyway.
+//! Each planned combination is appended to OUT.journal.jsonl as it finishes; SIGINT/SIGTERM
+//! stop after the combination in progress (exit 130) and `--resume` continues; `--shard I/N`
+//! plans the combinations whose index is I mod N, and `experiment merge` combines shards.
 
+use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -12,23 +16,79 @@ use tool_manip::report::{
 };
 use tool_manip::scenario::{catalog, Scenario, ScenarioError};
 
-use crate::cli::CatalogArgs;
+use tool_manip::experiments::{read_journal, Journal, JournalContents, JournalHeader};
+
+use super::journaled::{self, earlier_journal, journal_path, JOURNAL};
+use crate::cli::{CatalogArgs, MergeArgs};
 use crate::error::CliError;
 use crate::output::{print_text, run_description};
 use crate::progress::Progress;
 use crate::scenario_input::apply_overrides;
 
+/// The experiment's name in journal headers.
+pub const EXPERIMENT: &str = "catalog";
+
 pub fn run(args: &CatalogArgs) -> Result<ExitCode, CliError> {
+    let shard = journaled::shard(&args.journal.shard)?;
     let combinations = selected_combinations(args)?;
     // Keys and syntax of --set are the user's input: reject them once, up front. Their values
     // are checked per combination (a range may hold for one object and not another).
     apply_overrides(&mut Scenario::p0(), &args.overrides.set)?;
     let mut out = OutputDir::create(&args.out)?;
+    let path = journal_path(&args.out);
+    let earlier = earlier_journal(&path, args.journal.resume)?;
+    let config = serde_json::json!({
+        "combinations": combinations,
+        "overrides": args.overrides.set,
+    });
+    let header = JournalHeader::new(EXPERIMENT, config, shard.pair());
+    let (journal, done) = match earlier {
+        Some(_) => Journal::resume::<CatalogRow>(&path, &header)?,
+        None => (Journal::create(&path, &header)?, BTreeMap::new()),
+    };
     let started = Instant::now();
-    let rows = sweep(&combinations, &args.overrides.set);
+    let mine: Vec<usize> = (0..combinations.len())
+        .filter(|&i| shard.contains(i))
+        .collect();
+    sweep(&combinations, &args.overrides.set, &mine, &journal, &done)?;
+    journaled::stage_journal(&mut out, &path)?;
+    let text = if shard.count() == 1 {
+        let c: JournalContents<CatalogRow> = read_journal(&path)?;
+        let rows: Vec<CatalogRow> = c.records.into_values().collect();
+        let files = write_catalog_files(&rows, &mut out)?;
+        summary(&rows, &files, started.elapsed())
+    } else {
+        format!(
+            "shard {shard}: {} combinations; wrote {}/{JOURNAL}. Combine the shards with \
+             `tool-manip experiment merge DIR... --out DIR`\n",
+            mine.len(),
+            args.out.display()
+        )
+    };
+    out.commit(&run_description())?;
+    journaled::remove_journal(&path)?;
+    print_text(&text)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `experiment merge` of catalogue shards: catalog.csv and catalog.md of all combinations.
+pub fn merge(args: &MergeArgs, mut out: OutputDir) -> Result<ExitCode, CliError> {
+    let (first, records) = journaled::read_shards::<CatalogRow>(&args.inputs)?;
+    let total = first.config["combinations"].as_array().map_or(0, Vec::len);
+    if let Some(missing) = (0..total).find(|i| !records.contains_key(i)) {
+        return Err(CliError::InvalidInput(format!(
+            "{} of {total} combinations have no outcome (the first is job {missing}): a shard \
+             is missing or unfinished",
+            total - records.len()
+        )));
+    }
+    super::table2::write_merged_journal(&mut out, &first, &records)?;
+    let rows: Vec<CatalogRow> = records.into_values().collect();
     let files = write_catalog_files(&rows, &mut out)?;
     out.commit(&run_description())?;
-    print_text(&summary(&rows, &files, started.elapsed()))?;
+    let mut text = summary(&rows, &files, Duration::ZERO);
+    text.push_str("(merged)\n");
+    print_text(&text)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -70,18 +130,28 @@ fn select<T: 'static>(
         .collect()
 }
 
-fn sweep(combinations: &[Combination], overrides: &[String]) -> Vec<CatalogRow> {
-    let mut progress = Progress::new(combinations.len());
-    let rows = combinations
-        .iter()
-        .enumerate()
-        .map(|(i, ids)| {
-            progress.show(i + 1, &ids.join(" "));
-            plan_combination(*ids, overrides)
-        })
-        .collect();
+/// Plans the combinations `mine` (indices) not yet `done` (resumed from the journal),
+/// appending each row; stops between combinations on SIGINT/SIGTERM.
+fn sweep(
+    combinations: &[Combination],
+    overrides: &[String],
+    mine: &[usize],
+    journal: &Journal,
+    done: &BTreeMap<usize, CatalogRow>,
+) -> Result<(), CliError> {
+    let stop = crate::interrupt::token();
+    let mut progress = Progress::new(mine.len());
+    let todo = mine.iter().filter(|i| !done.contains_key(i));
+    for (finished, &i) in (done.len()..).zip(todo) {
+        if stop.is_stopped() {
+            eprintln!();
+            return Err(journaled::interrupted(finished, mine.len(), journal.path()));
+        }
+        progress.show(finished + 1, &combinations[i].join(" "));
+        journal.append(i, &plan_combination(combinations[i], overrides))?;
+    }
     progress.finish("done");
-    rows
+    Ok(())
 }
 
 /// P0 with the catalogue entries (the object's recommended goal comes with it), then the

@@ -5,6 +5,7 @@ mod check_derivatives;
 mod docs;
 mod experiment;
 mod figures;
+mod journaled;
 mod plan;
 mod robust;
 mod simulate;

@@ -9,19 +9,20 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Mutex;
 
 use tool_manip::experiments::{
     assemble_table2, read_journal, run_table2_jobs, table2_job_label, table2_markdown,
-    ControllerKind, Journal, JournalContents, JournalError, JournalHeader, Shard, Table2,
-    Table2Config, Table2Controller, Table2Error, Table2Header, TrialOutcome, CELL_NAMES,
+    ControllerKind, Journal, JournalContents, JournalHeader, Shard, Table2, Table2Config,
+    Table2Controller, Table2Error, Table2Header, TrialOutcome, CELL_NAMES,
 };
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::report::OutputDir;
 use tool_manip::scenario::Scenario;
 
+use super::journaled::{self, earlier_journal, journal_path, JOURNAL};
 use crate::cli::{MergeArgs, Table2Args};
 use crate::error::CliError;
 use crate::output::{print_text, run_description};
@@ -29,42 +30,20 @@ use crate::progress::Progress;
 
 /// The experiment's name in journal headers.
 const EXPERIMENT: &str = "table2";
-/// The journal's name inside a finished output directory.
-const JOURNAL: &str = "journal.jsonl";
-
-impl From<JournalError> for CliError {
-    /// A journal of another configuration, or a damaged one, is the user's input to fix.
-    fn from(e: JournalError) -> Self {
-        match e {
-            JournalError::Io { .. } => CliError::Other(e.to_string()),
-            _ => CliError::InvalidInput(e.to_string()),
-        }
-    }
-}
-
 impl From<Table2Error> for CliError {
     fn from(e: Table2Error) -> Self {
         CliError::InvalidInput(e.to_string())
     }
 }
 
-/// OUT.journal.jsonl, beside the output directory.
-fn journal_path(out: &Path) -> PathBuf {
-    let mut name = out.as_os_str().to_owned();
-    name.push(".journal.jsonl");
-    PathBuf::from(name)
-}
-
 pub fn run(args: &Table2Args) -> Result<ExitCode, CliError> {
-    let shard: Shard = args
-        .journal
-        .shard
-        .parse()
-        .map_err(|e| CliError::InvalidInput(format!("--shard: {e}")))?;
+    let shard = journaled::shard(&args.journal.shard)?;
     let mut config = config(args)?;
     let out = OutputDir::create(&args.out)?;
     let path = journal_path(&args.out);
-    let earlier = earlier_journal(&path, args.journal.resume)?;
+    let earlier = earlier_journal(&path, args.journal.resume)?
+        .map(|h| header_of(&h, &path))
+        .transpose()?;
     config.validate()?;
     let plan = planner::plan(&config.scenario, &PlannerOptions::default())?;
     config.d2_knock_n = match (args.d2_knock_n, &earlier) {
@@ -123,31 +102,6 @@ fn config(args: &Table2Args) -> Result<Table2Config, CliError> {
     })
 }
 
-/// The header of the journal to resume (`--resume`), or `None` for a fresh run; a journal
-/// left by an interrupted run is never started over silently.
-fn earlier_journal(path: &Path, resume: bool) -> Result<Option<Table2Header>, CliError> {
-    match (path.exists(), resume) {
-        (true, true) => {
-            let c: JournalContents<TrialOutcome> = read_journal(path)?;
-            Ok(Some(header_of(&c.header, path)?))
-        }
-        (false, false) => Ok(None),
-        (true, false) => {
-            let c: JournalContents<TrialOutcome> = read_journal(path)?;
-            Err(CliError::InvalidInput(format!(
-                "{} holds {} finished trials of an interrupted run: add --resume to continue \
-                 it, or remove the file to start over",
-                path.display(),
-                c.records.len()
-            )))
-        }
-        (false, true) => Err(CliError::InvalidInput(format!(
-            "--resume: there is no journal {} to continue",
-            path.display()
-        ))),
-    }
-}
-
 fn header_of(h: &JournalHeader, path: &Path) -> Result<Table2Header, CliError> {
     if h.experiment != EXPERIMENT {
         return Err(CliError::InvalidInput(format!(
@@ -200,11 +154,7 @@ fn run_journaled(
     }
     if stop.is_stopped() {
         eprintln!();
-        return Err(CliError::Interrupted(format!(
-            "interrupted: {done} of {shard_jobs} trials finished; they are kept in {}. Run \
-             the same command with --resume to continue",
-            journal.path().display()
-        )));
+        return Err(journaled::interrupted(done, shard_jobs, journal.path()));
     }
     lock(&bar).finish("done");
     Ok(())
@@ -222,10 +172,7 @@ fn finish(
     header: &Table2Header,
     shard: Shard,
 ) -> Result<Option<Table2>, CliError> {
-    // Copied, not moved: until the commit succeeds the journal stays where --resume finds it.
-    std::fs::copy(path, out.staging_path(JOURNAL))
-        .map_err(|e| CliError::Other(format!("cannot copy {}: {e}", path.display())))?;
-    out.adopt(JOURNAL)?;
+    journaled::stage_journal(&mut out, path)?;
     let table = if shard.count() == 1 {
         let c: JournalContents<TrialOutcome> = read_journal(path)?;
         let table = assemble_table2(header, &c.records)?;
@@ -235,8 +182,7 @@ fn finish(
         None
     };
     out.commit(&run_description())?;
-    std::fs::remove_file(path)
-        .map_err(|e| CliError::Other(format!("cannot remove {}: {e}", path.display())))?;
+    journaled::remove_journal(path)?;
     Ok(table)
 }
 
@@ -268,39 +214,18 @@ fn summary(table: Option<&Table2>, out: &Path, shard: Shard, jobs: usize) -> Str
     }
 }
 
-/// `experiment merge`: the shards' journals as one table.
+/// `experiment merge`: the shards' journals as one table (Table II, or the catalogue).
 pub fn merge(args: &MergeArgs) -> Result<ExitCode, CliError> {
-    let mut out = OutputDir::create(&args.out)?;
-    let mut first: Option<JournalHeader> = None;
-    let mut records: BTreeMap<usize, TrialOutcome> = BTreeMap::new();
-    for input in &args.inputs {
-        let path = if input.is_dir() {
-            input.join(JOURNAL)
-        } else {
-            input.clone()
-        };
-        let c: JournalContents<TrialOutcome> = read_journal(&path).map_err(|e| match e {
-            JournalError::Io { .. } => CliError::InvalidInput(e.to_string()),
-            other => other.into(),
-        })?;
-        match &first {
-            None => first = Some(c.header.clone()),
-            Some(h) => h.check(&c.header, &path, false)?,
-        }
-        for (job, outcome) in c.records {
-            add_record(&mut records, job, outcome, &path)?;
-        }
+    let out = OutputDir::create(&args.out)?;
+    let (first, _) = journaled::read_shards::<serde_json::Value>(&args.inputs[..1])?;
+    if first.experiment == super::catalog::EXPERIMENT {
+        return super::catalog::merge(args, out);
     }
-    let first = first.ok_or_else(|| CliError::InvalidInput("nothing to merge".into()))?;
+    let (first, records) = journaled::read_shards::<TrialOutcome>(&args.inputs)?;
     let header = header_of(&first, &args.inputs[0])?;
     let table = assemble_table2(&header, &records)?;
-    let merged = JournalHeader::new(EXPERIMENT, first.config.clone(), Shard::WHOLE.pair());
-    let journal = Journal::create(&out.staging_path(JOURNAL), &merged)?;
-    for (job, outcome) in &records {
-        journal.append(*job, outcome)?;
-    }
-    drop(journal);
-    out.adopt(JOURNAL)?;
+    let mut out = out;
+    write_merged_journal(&mut out, &first, &records)?;
     write_table(&mut out, &table)?;
     out.commit(&run_description())?;
     print_text(&summary(
@@ -312,25 +237,20 @@ pub fn merge(args: &MergeArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// A job found in two journals must have the same outcome in both.
-fn add_record(
-    records: &mut BTreeMap<usize, TrialOutcome>,
-    job: usize,
-    outcome: TrialOutcome,
-    path: &Path,
+/// The shards' records as one unsharded journal, in job order.
+pub fn write_merged_journal<R: serde::Serialize>(
+    out: &mut OutputDir,
+    first: &JournalHeader,
+    records: &BTreeMap<usize, R>,
 ) -> Result<(), CliError> {
-    let json = |o: &TrialOutcome| serde_json::to_string(o).unwrap_or_default();
-    match records.get(&job) {
-        Some(prev) if json(prev) != json(&outcome) => Err(CliError::InvalidInput(format!(
-            "{}: job {job} has a different outcome than in an earlier journal",
-            path.display()
-        ))),
-        Some(_) => Ok(()),
-        None => {
-            records.insert(job, outcome);
-            Ok(())
-        }
+    let merged = JournalHeader::new(&first.experiment, first.config.clone(), Shard::WHOLE.pair());
+    let journal = Journal::create(&out.staging_path(JOURNAL), &merged)?;
+    for (job, record) in records {
+        journal.append(*job, record)?;
     }
+    drop(journal);
+    out.adopt(JOURNAL)?;
+    Ok(())
 }
 
 /// The columns of `--controllers`; the robustification flags change the robust column only.

@@ -5,12 +5,12 @@ use std::fmt;
 use std::time::Duration;
 
 use ipopt::Status;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::planner::{Plan, PlanError, RowViolation};
 
 /// How planning one combination ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Outcome {
     /// Ipopt returned a plan.
@@ -48,8 +48,8 @@ impl fmt::Display for Outcome {
     }
 }
 
-/// One row of the catalogue sweep.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One row of the catalogue sweep (also one record of its journal).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CatalogRow {
     pub object: String,
     pub tool: String,
