@@ -335,7 +335,11 @@ pub struct FiguresArgs {
     /// Worker threads.
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub workers: usize,
-    /// Directory for fig4.svg, fig5.svg (and .png).
+    /// Continue the interrupted run whose journal is OUT.journal.jsonl (same flags).
+    #[arg(long)]
+    pub resume: bool,
+    /// Directory for fig4.svg, fig5.svg (and .png) and journal.jsonl (while running, the
+    /// journal is DIR.journal.jsonl beside it).
     #[arg(long, value_name = "DIR", default_value = "out/figures")]
     pub out: PathBuf,
 }

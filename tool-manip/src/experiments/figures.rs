@@ -3,6 +3,12 @@
 //! closed loop with contacts at 40 s and 150 s), and the closed loop's θ_O and
 //! θ_G against the reference, each as the mean and 95 % band over trials.
 
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use ipopt::StopToken;
+use serde::{Deserialize, Serialize};
+
 use crate::planner::Plan;
 use crate::plant::randomized;
 use crate::report::{Figure, Panel, Series};
@@ -10,6 +16,7 @@ use crate::scenario::Scenario;
 use crate::simulation::{parse_disturbance, TrialConfig, TrialError, TrialResult, TrialRow};
 
 use super::calibration::knock_spec;
+use super::journal::null_as_nan;
 use super::parallel::parallel_map;
 use super::trial::{run_controller, trial_seeds, ControllerKind};
 
@@ -18,10 +25,68 @@ const STRIDE: usize = 5;
 /// Keep simulating this long after a failure, to show the estimator diverge.
 const POST_FAILURE_S: f64 = 40.0;
 
+/// What the figures plot of one plant step (one row of a trial's journal record).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FigureRow {
+    pub t_s: f64,
+    #[serde(deserialize_with = "null_as_nan")]
+    pub theta_o_rad: f64,
+    /// NaN before the estimator's first update (JSON `null`).
+    #[serde(deserialize_with = "null_as_nan")]
+    pub theta_o_est_rad: f64,
+    #[serde(deserialize_with = "null_as_nan")]
+    pub theta_o_ref_rad: f64,
+    #[serde(deserialize_with = "null_as_nan")]
+    pub theta_g_rad: f64,
+    #[serde(deserialize_with = "null_as_nan")]
+    pub theta_g_ref_rad: f64,
+}
+
+impl From<&TrialRow> for FigureRow {
+    fn from(r: &TrialRow) -> Self {
+        Self {
+            t_s: r.t_s,
+            theta_o_rad: r.theta_o_rad,
+            theta_o_est_rad: r.theta_o_est_rad,
+            theta_o_ref_rad: r.theta_o_ref_rad,
+            theta_g_rad: r.theta_g_rad,
+            theta_g_ref_rad: r.theta_g_ref_rad,
+        }
+    }
+}
+
+/// The rows of each trial, per condition.
 pub struct FigureTrials {
-    pub open_nominal: Vec<TrialResult>,
-    pub open_disturbed: Vec<TrialResult>,
-    pub closed_disturbed: Vec<TrialResult>,
+    pub open_nominal: Vec<Vec<FigureRow>>,
+    pub open_disturbed: Vec<Vec<FigureRow>>,
+    pub closed_disturbed: Vec<Vec<FigureRow>>,
+}
+
+/// Everything that decides the figures' trials: the header of their journal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FiguresConfig {
+    pub trials: usize,
+    pub base_seed: u64,
+    /// Disturbance 2 knocks at 40 s and 150 s (N).
+    pub d2_knock_n: [f64; 2],
+}
+
+impl FiguresConfig {
+    /// Three conditions × trials, numbered condition-major.
+    pub fn job_count(&self) -> usize {
+        3 * self.trials
+    }
+
+    /// The seed range, and the knocks as disturbances of the scenario.
+    pub fn validate(&self, scenario: &Scenario) -> Result<(), TrialError> {
+        trial_seeds(self.base_seed, self.trials)?;
+        for c in conditions(self.d2_knock_n) {
+            for spec in &c.disturbances {
+                parse_disturbance(spec, scenario).map_err(|e| TrialError::Setup(e.to_string()))?;
+            }
+        }
+        Ok(())
+    }
 }
 
 struct Condition {
@@ -29,19 +94,10 @@ struct Condition {
     disturbances: Vec<String>,
 }
 
-pub fn run_figure_trials(
-    scenario: &Scenario,
-    plan: &Plan,
-    trials: usize,
-    base_seed: u64,
-    d2_knock_n: [f64; 2],
-    workers: usize,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<FigureTrials, TrialError> {
-    trial_seeds(base_seed, trials)?;
+fn conditions(d2_knock_n: [f64; 2]) -> [Condition; 3] {
     let at_40 = knock_spec(40.0, d2_knock_n[0]);
     let at_150 = knock_spec(150.0, d2_knock_n[1]);
-    let conditions = [
+    [
         Condition {
             kind: ControllerKind::OpenLoop,
             disturbances: vec![],
@@ -54,21 +110,97 @@ pub fn run_figure_trials(
             kind: ControllerKind::ClosedLoop,
             disturbances: vec![at_40, at_150],
         },
-    ];
-    let jobs: Vec<(usize, u64)> = (0..3)
-        .flat_map(|c| (0..trials).map(move |k| (c, base_seed + k as u64)))
-        .collect();
-    let run = |&(c, seed): &(usize, u64)| trial(scenario, plan, &conditions[c], seed);
-    let mut results = parallel_map(&jobs, workers, &run, &|done, total, _| {
-        progress(done, total)
-    })
-    .into_iter();
-    let mut take = || results.by_ref().take(trials).collect::<Result<Vec<_>, _>>();
+    ]
+}
+
+/// Runs the jobs `jobs` (indices below [`FiguresConfig::job_count`]) on `workers` threads;
+/// `done(index, rows)` is called as each finishes (an error too). Once `stop` is set no job
+/// starts and running ones end at their next plant step, unreported.
+pub fn run_figure_jobs(
+    scenario: &Scenario,
+    plan: &Plan,
+    config: &FiguresConfig,
+    jobs: &[usize],
+    workers: usize,
+    stop: Option<&StopToken>,
+    done: &(dyn Fn(usize, Result<Vec<FigureRow>, TrialError>) + Sync),
+) {
+    let conditions = conditions(config.d2_knock_n);
+    let trials = config.trials.max(1);
+    let run = |&index: &usize| {
+        if stop.is_some_and(StopToken::is_stopped) {
+            return;
+        }
+        let Some(condition) = conditions.get(index / trials) else {
+            return;
+        };
+        let seed = config.base_seed.wrapping_add((index % trials) as u64);
+        match trial(scenario, plan, condition, seed, stop) {
+            Err(TrialError::Stopped { .. }) => {}
+            r => done(
+                index,
+                r.map(|t| t.rows.iter().map(FigureRow::from).collect()),
+            ),
+        }
+    };
+    parallel_map(jobs, workers, &run, &|_, _, _| {});
+}
+
+/// The figures' trials from every job's rows; an error names the first missing job.
+pub fn assemble_figures(
+    config: &FiguresConfig,
+    records: &BTreeMap<usize, Vec<FigureRow>>,
+) -> Result<FigureTrials, TrialError> {
+    let take = |condition: usize| {
+        (0..config.trials)
+            .map(|k| {
+                let job = condition * config.trials + k;
+                records
+                    .get(&job)
+                    .cloned()
+                    .ok_or_else(|| TrialError::Invalid {
+                        what: "figure trials",
+                        reason: format!("job {job} has no outcome"),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()
+    };
     Ok(FigureTrials {
-        open_nominal: take()?,
-        open_disturbed: take()?,
-        closed_disturbed: take()?,
+        open_nominal: take(0)?,
+        open_disturbed: take(1)?,
+        closed_disturbed: take(2)?,
     })
+}
+
+/// Runs every figure trial (no journal); `progress(done, total)` after each.
+pub fn run_figure_trials(
+    scenario: &Scenario,
+    plan: &Plan,
+    config: &FiguresConfig,
+    workers: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<FigureTrials, TrialError> {
+    config.validate(scenario)?;
+    let total = config.job_count();
+    let jobs: Vec<usize> = (0..total).collect();
+    let records = Mutex::new((BTreeMap::new(), None));
+    run_figure_jobs(scenario, plan, config, &jobs, workers, None, &|i, r| {
+        let mut m = records.lock().unwrap_or_else(|p| p.into_inner());
+        match r {
+            Ok(rows) => {
+                m.0.insert(i, rows);
+            }
+            Err(e) => {
+                m.1.get_or_insert(e);
+            }
+        }
+        progress(m.0.len(), total);
+    });
+    let (records, error) = records.into_inner().unwrap_or_else(|p| p.into_inner());
+    match error {
+        Some(e) => Err(e),
+        None => assemble_figures(config, &records),
+    }
 }
 
 fn trial(
@@ -76,6 +208,7 @@ fn trial(
     plan: &Plan,
     condition: &Condition,
     seed: u64,
+    stop: Option<&StopToken>,
 ) -> Result<TrialResult, TrialError> {
     let r = randomized(scenario, seed);
     let mut c = TrialConfig::new(scenario);
@@ -83,6 +216,7 @@ fn trial(
     c.plant = r.config(&c.plant);
     c.plant_scenario = r.scenario;
     c.post_failure_s = POST_FAILURE_S;
+    c.stop = stop.cloned();
     for spec in &condition.disturbances {
         c.disturbances
             .push(parse_disturbance(spec, scenario).map_err(|e| TrialError::Setup(e.to_string()))?);
@@ -92,14 +226,14 @@ fn trial(
 
 /// Mean and half-width of the 95 % band (1.96 σ over trials) of `value` at
 /// each plotted step, over the trials that reached it.
-fn band(trials: &[TrialResult], value: impl Fn(&TrialRow) -> f64) -> Vec<(f64, f64, f64)> {
-    let len = trials.iter().map(|t| t.rows.len()).max().unwrap_or(0);
+fn band(trials: &[Vec<FigureRow>], value: impl Fn(&FigureRow) -> f64) -> Vec<(f64, f64, f64)> {
+    let len = trials.iter().map(Vec::len).max().unwrap_or(0);
     (0..len)
         .step_by(STRIDE)
         .filter_map(|k| {
             let v: Vec<(f64, f64)> = trials
                 .iter()
-                .filter_map(|t| t.rows.get(k))
+                .filter_map(|t| t.get(k))
                 .map(|row| (row.t_s, value(row)))
                 .filter(|(_, v)| v.is_finite())
                 .collect();
@@ -135,7 +269,7 @@ fn band_series(panel: Panel, label: &str, color: &str, b: &[(f64, f64, f64)]) ->
         )
 }
 
-fn error_deg(row: &TrialRow) -> f64 {
+fn error_deg(row: &FigureRow) -> f64 {
     (row.theta_o_est_rad - row.theta_o_rad).to_degrees()
 }
 
@@ -167,13 +301,9 @@ pub fn figure4(t: &FigureTrials) -> Figure {
 
 /// Fig. 5: the closed loop's θ_O and θ_G under contacts at 40 s and 150 s.
 pub fn figure5(t: &FigureTrials) -> Figure {
-    let deg = |f: fn(&TrialRow) -> f64| move |row: &TrialRow| f(row).to_degrees();
-    let reference = |f: fn(&TrialRow) -> f64| {
-        let first = t
-            .closed_disturbed
-            .first()
-            .map(|r| r.rows.as_slice())
-            .unwrap_or(&[]);
+    let deg = |f: fn(&FigureRow) -> f64| move |row: &FigureRow| f(row).to_degrees();
+    let reference = |f: fn(&FigureRow) -> f64| {
+        let first = t.closed_disturbed.first().map(Vec::as_slice).unwrap_or(&[]);
         Series::new(
             "reference",
             first

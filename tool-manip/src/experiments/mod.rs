@@ -12,7 +12,10 @@ mod trial;
 pub use calibration::{
     calibrate_knock, knock_spec, KnockCalibration, SweepRow, IRREVERSIBLE_SLIP_RAD,
 };
-pub use figures::{figure4, figure5, run_figure_trials, FigureTrials};
+pub use figures::{
+    assemble_figures, figure4, figure5, run_figure_jobs, run_figure_trials, FigureRow,
+    FigureTrials, FiguresConfig,
+};
 pub use interval::wilson_95;
 pub use journal::{read_journal, Journal, JournalContents, JournalError, JournalHeader};
 pub use parallel::parallel_map;

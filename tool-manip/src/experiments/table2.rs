@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use ipopt::StopToken;
-use serde::{Deserialize, Deserializer, Serialize};
+use serde::{Deserialize, Serialize};
 
 use crate::planner::Plan;
 use crate::plant::randomized;
@@ -16,6 +16,7 @@ use crate::simulation::{parse_disturbance, TrialConfig, TrialError, TrialSummary
 
 use super::calibration::knock_spec;
 use super::interval::wilson_95;
+use super::journal::null_as_nan;
 use super::parallel::parallel_map;
 use super::trial::{run_closed_loop, run_controller, trial_seeds, ControllerKind};
 use crate::simulation::ClosedLoopOptions;
@@ -53,11 +54,6 @@ pub struct TrialOutcome {
     #[serde(deserialize_with = "null_as_nan")]
     pub final_theta_o_deg: f64,
     pub error: Option<String>,
-}
-
-/// serde_json writes NaN as `null`; read it back as NaN.
-fn null_as_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 #[derive(Clone, Debug, Serialize)]
