@@ -10,16 +10,24 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Tactile tool manipulation: plan a robot pushing a box with a hand-held tool.
 ///
-/// Exit status: 0 success (a simulated trial that fails is still a success of the command: its
-/// outcome is in the output); 1 a check failed or an output file could not be written; 2 invalid
-/// input (bad flag, scenario file, --set, disturbance or --out, out-of-range value), found
-/// before any work starts; 3 physically infeasible or the solver failed; 130 stopped by SIGINT
-/// or SIGTERM (experiments keep their finished trials: rerun with --resume).
+/// Exit status:
+///   0    success (a simulated trial that fails is a finished run: its outcome is in the output)
+///   1    a check failed (check-derivatives), or an output file or journal could not be written
+///   2    invalid input, found before any work starts: a bad flag, scenario file, --set,
+///        disturbance, --shard or --out, an out-of-range value, a journal of other flags
+///   3    physically infeasible, or a solver failed (the planner's, or the plant's mid-run)
+///   130  stopped by SIGINT or SIGTERM; experiment table2/figures and catalog keep every
+///        finished trial in their journal: rerun the same command with --resume
 ///
 /// Every command writes its --out directory whole or not at all: the files are staged in a
 /// hidden directory beside it and renamed into place with a manifest.json naming the run.
 #[derive(Debug, Parser)]
-#[command(name = "tool-manip", version, propagate_version = true)]
+#[command(
+    name = "tool-manip",
+    version,
+    propagate_version = true,
+    verbatim_doc_comment
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

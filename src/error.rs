@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use tool_manip::planner::PlanError;
 use tool_manip::report::OutputError;
 use tool_manip::scenario::ScenarioError;
+use tool_manip::simulation::TrialError;
 
 /// Why a command failed; the variant decides the exit status (documented in `--help`).
 #[derive(Debug)]
@@ -73,6 +74,20 @@ impl From<OutputError> for CliError {
             CliError::InvalidInput(format!("--out: {e}"))
         } else {
             CliError::Other(e.to_string())
+        }
+    }
+}
+
+/// A trial's settings out of range are the user's input; a plant or MPC that fails mid-run is a
+/// solver failure; a stop request is an interruption.
+impl From<TrialError> for CliError {
+    fn from(e: TrialError) -> Self {
+        match e {
+            TrialError::Invalid { .. } | TrialError::Setup(_) => {
+                CliError::InvalidInput(e.to_string())
+            }
+            TrialError::Stopped { .. } => CliError::Interrupted(e.to_string()),
+            _ => CliError::Infeasible(e.to_string()),
         }
     }
 }

@@ -452,3 +452,24 @@ fn catalog_shards_merge_into_the_rows_of_one_sweep() {
     assert_eq!(rows("whole"), rows("m"));
     assert_eq!(rows("m").len(), 5, "header and four combinations");
 }
+
+#[test]
+fn exit_codes_are_documented_in_help_and_readme_alike() {
+    let scratch = Scratch::new("help");
+    let out = run_in(scratch.path(), &["--help"]);
+    assert_exit(&out, 0);
+    let help = stdout(&out);
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    for code in ["0", "1", "2", "3", "130"] {
+        assert!(
+            help.contains(&format!("\n  {code:<5}")),
+            "--help lacks {code}: {help}"
+        );
+        assert!(
+            readme.contains(&format!("\n| {code} | ")),
+            "README lacks {code}"
+        );
+    }
+    assert!(help.contains("rerun the same command with --resume"));
+}

@@ -40,7 +40,7 @@ fn calibrated(scenario: &Scenario, plan: &Plan, time_s: f64) -> Result<KnockCali
     if let Some(mut b) = bar.into_inner() {
         b.finish("calibrated");
     }
-    result.map_err(|e| CliError::Other(e.to_string()))
+    Ok(result?)
 }
 
 /// The calibration sweep of Disturbance 2 at `args.at`, as a Markdown table.

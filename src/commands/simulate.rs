@@ -39,8 +39,7 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     let result = match &options {
         Some(o) => run_closed_loop(&scenario, &plan, &config, o),
         None => run_controller(&scenario, &plan, &config, kind),
-    }
-    .map_err(|e| CliError::Other(e.to_string()))?;
+    }?;
     let files = write_sim_files(
         &result,
         &scenario,
@@ -82,9 +81,7 @@ fn trial_config(
     config.duration_s = args.duration;
     // The plan will last knots × period; everything the run would trip over is checked now.
     let plan_duration_s = scenario.task.knots as f64 * scenario.task.knot_period_s;
-    config
-        .check(plan_duration_s)
-        .map_err(|e| CliError::InvalidInput(e.to_string()))?;
+    config.check(plan_duration_s)?;
     Ok(config)
 }
 
