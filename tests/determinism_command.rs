@@ -1,6 +1,7 @@
 //! The same command twice gives the same bytes in every result file, in two processes (so
 //! neither thread timing nor a clock-seeded ordering can leak in); only `timing.csv`, the
-//! wall time of each solve, may differ.
+//! wall time of each solve, may differ, and `manifest.json`, which names the run (its command
+//! line holds the two runs' different --out).
 
 mod common;
 
@@ -10,7 +11,9 @@ fn files_of(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .expect("output directory")
         .map(|e| e.unwrap().path())
-        .filter(|p| p.file_name().unwrap() != "timing.csv")
+        .filter(|p| {
+            !["timing.csv", "manifest.json"].contains(&p.file_name().unwrap().to_str().unwrap())
+        })
         .map(|p| {
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
             (name, std::fs::read(&p).unwrap())

@@ -215,18 +215,12 @@ fn a_new_run_replaces_the_old_one_whole_with_a_manifest() {
         .as_str()
         .unwrap()
         .ends_with("--seed 8 --disturbance slip:3deg"));
-    let files: Vec<(String, u64)> = manifest["files"]
+    let names: Vec<&str> = manifest["files"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|f| {
-            (
-                f["name"].as_str().unwrap().to_owned(),
-                f["bytes"].as_u64().unwrap(),
-            )
-        })
+        .map(|f| f.as_str().unwrap())
         .collect();
-    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
         [
@@ -238,12 +232,8 @@ fn a_new_run_replaces_the_old_one_whole_with_a_manifest() {
             "timing.csv"
         ]
     );
-    for (name, bytes) in &files {
-        assert_eq!(
-            std::fs::metadata(dir.join(name)).unwrap().len(),
-            *bytes,
-            "{name}"
-        );
+    for name in &names {
+        assert!(dir.join(name).is_file(), "{name}");
     }
     let entries: Vec<String> = std::fs::read_dir(scratch.path())
         .unwrap()

@@ -82,19 +82,14 @@ impl From<OutputError> for io::Error {
     }
 }
 
-/// `manifest.json`: what run made the directory, and its files with their sizes.
+/// `manifest.json`: what run made the directory, and its files. No sizes or times: the same
+/// command writes the same manifest (a wall-time file such as timing.csv varies in length).
 #[derive(Serialize)]
 struct Manifest<'a> {
     tool: &'static str,
     version: &'static str,
     run: &'a str,
-    files: Vec<ManifestFile<'a>>,
-}
-
-#[derive(Serialize)]
-struct ManifestFile<'a> {
-    name: &'a str,
-    bytes: u64,
+    files: &'a [String],
 }
 
 /// A target directory and the staging directory its files are written into.
@@ -200,19 +195,11 @@ impl OutputDir {
     }
 
     fn manifest(&self, run: &str) -> Result<String, OutputError> {
-        let mut files = Vec::with_capacity(self.files.len());
-        for name in &self.files {
-            let path = self.staging.join(name);
-            let bytes = fs::metadata(&path)
-                .map_err(|e| OutputError::io(&path, e))?
-                .len();
-            files.push(ManifestFile { name, bytes });
-        }
         let m = Manifest {
             tool: "tool-manip",
             version: env!("CARGO_PKG_VERSION"),
             run,
-            files,
+            files: &self.files,
         };
         let mut text = serde_json::to_string_pretty(&m)
             .map_err(|e| OutputError::io(&self.staging, io::Error::other(e)))?;
@@ -324,7 +311,10 @@ mod tests {
         assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "first");
         let manifest = fs::read_to_string(target.join(MANIFEST)).unwrap();
         assert!(manifest.contains("\"run\": \"test run 1\""), "{manifest}");
-        assert!(manifest.contains("\"name\": \"a.txt\",\n      \"bytes\": 5"));
+        assert!(
+            manifest.contains("\"files\": [\n    \"a.txt\"\n  ]"),
+            "{manifest}"
+        );
 
         // A second run replaces the first whole: its old file does not survive.
         let mut out = OutputDir::create(&target).unwrap();
