@@ -5,9 +5,9 @@ mod closed_loop;
 mod controller;
 mod disturbance;
 mod open_loop;
-mod reference;
 mod runner;
 
+pub use crate::planner::Reference;
 pub use closed_loop::{ClosedLoopController, ClosedLoopOptions, TransientGate};
 pub use controller::{Controller, Sensed, SolveRecord};
 pub use disturbance::{
@@ -15,7 +15,6 @@ pub use disturbance::{
     MAX_SLIP_DEG, PULSE_DURATION_S,
 };
 pub use open_loop::{knot_gripper_pose, OpenLoopController};
-pub use reference::Reference;
 pub use runner::{
     run_open_loop, run_trial, TrialConfig, TrialError, TrialResult, TrialRow, TrialSummary,
     ESTIMATOR_PERIOD_S, MAX_TRIAL_S, SUCCESS_TOLERANCE_RAD,

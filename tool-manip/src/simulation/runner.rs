@@ -20,7 +20,7 @@ use crate::sensors::{
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::disturbance::{Disturbance, ForcePulse, MAX_SLIP_DEG};
 use super::open_loop::OpenLoopController;
-use super::reference::Reference;
+use crate::planner::Reference;
 
 /// The estimator runs at the paper's MPC rate.
 pub const ESTIMATOR_PERIOD_S: f64 = 0.5;
