@@ -23,7 +23,7 @@ impl Reference {
     }
 
     /// The interpolated knot at `time_s` (NaN for a plan without knots, which
-    /// [`super::run_trial`] refuses up front).
+    /// [`crate::simulation::run_trial`] refuses up front).
     pub fn at(&self, time_s: f64) -> [f64; NV] {
         let Some(last) = self.knots.len().checked_sub(1) else {
             return [f64::NAN; NV];
