@@ -5,9 +5,11 @@ mod check_derivatives;
 mod docs;
 mod experiment;
 mod figures;
+mod journaled;
 mod plan;
 mod robust;
 mod simulate;
+mod table2;
 
 use std::process::ExitCode;
 

@@ -6,13 +6,13 @@ use std::process::ExitCode;
 use tool_manip::experiments::{run_closed_loop, run_controller};
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::plant::randomized;
-use tool_manip::report::{write_sim_files, SimFiles};
+use tool_manip::report::{write_sim_files, OutputDir, SimFiles};
 use tool_manip::sensors::FaultConfig;
 use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialResult};
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
-use crate::output::print_text;
+use crate::output::{print_text, run_description};
 use crate::scenario_input::load_scenario;
 
 pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
@@ -34,20 +34,21 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     if let Some(o) = &options {
         super::robust::check_scenario(o, &scenario)?;
     }
+    let mut out = OutputDir::create(&args.out)?;
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
     let result = match &options {
         Some(o) => run_closed_loop(&scenario, &plan, &config, o),
         None => run_controller(&scenario, &plan, &config, kind),
-    }
-    .map_err(|e| CliError::Other(e.to_string()))?;
+    }?;
     let files = write_sim_files(
         &result,
         &scenario,
         kind.name(),
         args.seed,
         &args.disturbances,
-        &args.out,
+        &mut out,
     )?;
+    out.commit(&run_description())?;
     print_text(&summary(&result, &files))?;
     Ok(ExitCode::SUCCESS)
 }
@@ -77,14 +78,10 @@ fn trial_config(
         .tactile_faults
         .validate()
         .map_err(|e| CliError::InvalidInput(e.to_string()))?;
-    if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(CliError::InvalidInput(format!(
-                "--duration {d}: must be a positive number of seconds"
-            )));
-        }
-        config.duration_s = Some(d);
-    }
+    config.duration_s = args.duration;
+    // The plan will last knots × period; everything the run would trip over is checked now.
+    let plan_duration_s = scenario.task.knots as f64 * scenario.task.knot_period_s;
+    config.check(plan_duration_s)?;
     Ok(config)
 }
 

@@ -1,5 +1,7 @@
 //! One trial with a chosen controller.
 
+use std::ops::RangeInclusive;
+
 use serde::Serialize;
 
 use crate::planner::Plan;
@@ -51,15 +53,40 @@ pub fn run_controller(
     }
 }
 
+/// The seeds of `trials` trials from `base_seed` (trial k uses base_seed + k); an error when
+/// there are none or they would wrap past u64::MAX (seed 18446744073709551615 + 1 is not 0).
+pub fn trial_seeds(base_seed: u64, trials: usize) -> Result<RangeInclusive<u64>, TrialError> {
+    let last = (trials as u64)
+        .checked_sub(1)
+        .and_then(|k| base_seed.checked_add(k));
+    last.map(|last| base_seed..=last)
+        .ok_or_else(|| TrialError::Invalid {
+            what: "seeds",
+            reason: format!(
+                "{trials} trials from seed {base_seed}: need at least one trial, and the last \
+                 seed must not exceed {}",
+                u64::MAX
+            ),
+        })
+}
+
+pub use crate::mpc::{CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS};
+
+/// The closed loop's options, validated where they are built ([`ClosedLoopOptions::validate`],
+/// [`crate::mpc::MpcOptions::validate`]); errors name the field.
+pub fn check_closed_loop(options: &ClosedLoopOptions) -> Result<(), TrialError> {
+    options.validate().map_err(TrialError::ClosedLoop)
+}
+
 /// Runs `plan` in the trial `c` with the closed loop of `options` (the estimator at
-/// `options.estimator_period_s`); bad options are a [`TrialError::Setup`] naming the field.
+/// `options.estimator_period_s`); bad options are an error naming the field.
 pub fn run_closed_loop(
     nominal: &Scenario,
     plan: &Plan,
     c: &TrialConfig,
     options: &ClosedLoopOptions,
 ) -> Result<TrialResult, TrialError> {
-    options.validate().map_err(TrialError::ClosedLoop)?;
+    check_closed_loop(options)?;
     let mut c = c.clone();
     c.estimator_period_s = options.estimator_period_s;
     run_trial(nominal, plan, &c, |s, reference, start| {

@@ -2,11 +2,18 @@
 //! optionally wall clock) and the Ipopt options of cold and warm solves (PERF.md; measured with `cargo bench -p tool-manip --bench
 //! mpc`).
 
+use std::ops::RangeInclusive;
 use std::time::Duration;
 
 use ipopt::{OptionValue, Solver};
 
 use super::error::MpcError;
+
+/// Re-planning and estimator rates of a closed loop (Hz): at most the plant's 20 Hz; at least
+/// one update every 20 s (a tenth of P0's plan).
+pub const CLOSED_LOOP_RATE_HZ: RangeInclusive<f64> = 0.05..=20.0;
+/// Longest MPC horizon (knots): P0's is 160; beyond this a solve cannot keep up with any rate.
+pub const MAX_MPC_HORIZON_KNOTS: usize = 1000;
 
 /// Everything the MPC (9) needs besides the scenario and the reference (MODEL.md §2.12).
 #[derive(Clone, Debug, PartialEq)]
@@ -98,8 +105,23 @@ impl MpcOptions {
                 ));
             }
         }
-        if self.horizon_knots < 2 {
-            return Err(MpcError::invalid("horizon_knots", "needs at least 2 knots"));
+        let n = self.horizon_knots;
+        if !(2..=MAX_MPC_HORIZON_KNOTS).contains(&n) {
+            return Err(MpcError::invalid(
+                "horizon_knots",
+                format!("{n}: must be in [2, {MAX_MPC_HORIZON_KNOTS}]"),
+            ));
+        }
+        if !CLOSED_LOOP_RATE_HZ.contains(&(1.0 / self.period_s)) {
+            return Err(MpcError::invalid(
+                "period_s",
+                format!(
+                    "{} s: the rate must be in [{}, {}] Hz",
+                    self.period_s,
+                    CLOSED_LOOP_RATE_HZ.start(),
+                    CLOSED_LOOP_RATE_HZ.end()
+                ),
+            ));
         }
         if self.solver.max_iter < 1 {
             return Err(MpcError::invalid("solver.max_iter", "must be ≥ 1"));

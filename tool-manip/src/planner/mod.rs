@@ -10,4 +10,4 @@ pub use initial_guess::initial_guess;
 pub use plan::{knot_limits, plan, screen, solve, worst_rows, Plan, PlanError, RowViolation};
 pub use reference::Reference;
 pub use solver_options::PlannerOptions;
-pub use trajectory_nlp::TrajectoryNlp;
+pub use trajectory_nlp::{InitialPointError, TrajectoryNlp};

@@ -140,7 +140,7 @@ pub fn plan(s: &Scenario, options: &PlannerOptions) -> Result<Plan, PlanError> {
     screen(s)?;
     let mut solver = Solver::new().map_err(PlanError::Ipopt)?;
     options.apply(&mut solver).map_err(PlanError::Option)?;
-    let mut nlp = TrajectoryNlp::new(s);
+    let mut nlp = TrajectoryNlp::new(s).map_err(PlanError::Scenario)?;
     solve(&mut solver, &mut nlp, s.task.knot_period_s)
 }
 

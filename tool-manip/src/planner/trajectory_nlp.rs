@@ -6,7 +6,7 @@ use crate::horizon::{
     knot_variable_bounds, CostParts, HorizonLayout, HorizonNlp, HorizonSpec, StageCost,
 };
 use crate::mechanics::{KnotModel, TH_O, TH_T};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 
 use super::initial_guess::initial_guess;
 
@@ -16,9 +16,30 @@ pub struct TrajectoryNlp {
 
 crate::forward_horizon_nlp!(TrajectoryNlp, horizon);
 
+/// A starting point whose length is not the problem's number of variables.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InitialPointError {
+    pub expected: usize,
+    pub got: usize,
+}
+
+impl std::fmt::Display for InitialPointError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "initial point has {} values, the problem {} variables",
+            self.got, self.expected
+        )
+    }
+}
+
+impl std::error::Error for InitialPointError {}
+
 impl TrajectoryNlp {
-    /// Builds the problem for a validated scenario.
-    pub fn new(s: &Scenario) -> Self {
+    /// Builds the problem for `s`, which is validated first (a horizon of `usize::MAX` knots
+    /// is an error, not an allocation failure).
+    pub fn new(s: &Scenario) -> Result<Self, ScenarioError> {
+        s.validate()?;
         let knots = s.task.knots + 1;
         let layout = HorizonLayout::fixed(knots);
         let goal = s.task.goal_theta_o_rad;
@@ -37,7 +58,7 @@ impl TrajectoryNlp {
             moment_max_nm: s.grasp.moment_max_nm,
             rate_rad: [s.task.rate_theta_o_rad, s.task.rate_theta_t_rad],
         })
-        .expect("a validated scenario has at least one interval");
+        .ok_or_else(|| ScenarioError::invalid("task.knots", "needs at least one interval"))?;
         // Boundary conditions (R11).
         horizon.fix_variable(layout.knot_var(0, TH_O), 0.0);
         horizon.fix_variable(layout.knot_var(0, TH_T), s.task.start_theta_t_rad);
@@ -45,7 +66,7 @@ impl TrajectoryNlp {
         horizon
             .initial_point_mut()
             .copy_from_slice(&initial_guess(s));
-        Self { horizon }
+        Ok(Self { horizon })
     }
 
     pub fn horizon(&self) -> &HorizonNlp {
@@ -73,10 +94,16 @@ impl TrajectoryNlp {
         self.horizon.variable_bounds_ref()
     }
     /// Replaces the starting point (e.g. a perturbed guess).
-    pub fn set_initial_point(&mut self, x0: Vec<f64>) {
+    pub fn set_initial_point(&mut self, x0: Vec<f64>) -> Result<(), InitialPointError> {
         let start = self.horizon.initial_point_mut();
-        assert_eq!(x0.len(), start.len(), "initial point length");
+        if x0.len() != start.len() {
+            return Err(InitialPointError {
+                expected: start.len(),
+                got: x0.len(),
+            });
+        }
         start.copy_from_slice(&x0);
+        Ok(())
     }
     pub fn initial_point_ref(&self) -> &[f64] {
         self.horizon.initial_point_ref()

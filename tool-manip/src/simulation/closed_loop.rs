@@ -234,10 +234,15 @@ impl ClosedLoopOptions {
             g.validate()?;
         }
         let p = self.estimator_period_s;
-        if !(p.is_finite() && p >= 0.05) {
+        let rates = &crate::mpc::CLOSED_LOOP_RATE_HZ;
+        if !(p.is_finite() && p >= 0.05 && rates.contains(&(1.0 / p))) {
             return Err(ClosedLoopError::Invalid {
                 field: "estimator_period_s",
-                reason: format!("{p} must be ≥ 0.05 s (the plant step)"),
+                reason: format!(
+                    "{p} s must be ≥ 0.05 s (the plant step) and the rate in [{}, {}] Hz",
+                    rates.start(),
+                    rates.end()
+                ),
             });
         }
         Ok(())

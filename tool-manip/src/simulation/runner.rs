@@ -1,6 +1,7 @@
 //! One simulated trial: plant, sensors, estimator and a controller, stepped
 //! together; a row per plant step and a summary.
 
+use ipopt::StopToken;
 use serde::Serialize;
 
 use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator, ToolKinematics};
@@ -17,7 +18,7 @@ use crate::sensors::{
 };
 
 use super::controller::{Controller, Sensed, SolveRecord};
-use super::disturbance::{Disturbance, ForcePulse};
+use super::disturbance::{Disturbance, ForcePulse, MAX_SLIP_DEG};
 use super::open_loop::OpenLoopController;
 use crate::planner::Reference;
 
@@ -25,6 +26,9 @@ use crate::planner::Reference;
 pub const ESTIMATOR_PERIOD_S: f64 = 0.5;
 /// Success needs |θ_O(T) − θ_O,g| below this (MODEL.md §3.6).
 pub const SUCCESS_TOLERANCE_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Longest simulated trial (an hour; P0's plan lasts 200 s). Rows are kept in memory.
+pub const MAX_TRIAL_S: f64 = 3600.0;
 
 #[derive(Clone, Debug)]
 pub struct TrialConfig {
@@ -44,6 +48,9 @@ pub struct TrialConfig {
     pub post_failure_s: f64,
     /// Period of the tactile estimator's updates (default [`ESTIMATOR_PERIOD_S`]).
     pub estimator_period_s: f64,
+    /// When set (e.g. by SIGINT), the trial ends at its next plant step with
+    /// [`TrialError::Stopped`].
+    pub stop: Option<StopToken>,
 }
 
 impl TrialConfig {
@@ -66,7 +73,50 @@ impl TrialConfig {
             duration_s: None,
             post_failure_s: 5.0,
             estimator_period_s: ESTIMATOR_PERIOD_S,
+            stop: None,
         }
+    }
+
+    /// Checks everything the run would trip over, for a plan lasting `plan_duration_s`; returns
+    /// the simulated duration. Called by [`run_trial`]; callers that plan first (the CLI) call
+    /// it before planning, with the duration the scenario's plan will have.
+    pub fn check(&self, plan_duration_s: f64) -> Result<f64, TrialError> {
+        let step = self.plant.step_s;
+        if !(step.is_finite() && step > 0.0) {
+            return Err(invalid("plant.step_s", format!("must be > 0, got {step}")));
+        }
+        let duration = self.duration_s.unwrap_or(plan_duration_s);
+        if !(duration >= step && duration <= MAX_TRIAL_S) {
+            return Err(invalid(
+                "duration_s",
+                format!("{duration:?} s: must be in [{step}, {MAX_TRIAL_S}] s"),
+            ));
+        }
+        let period = self.estimator_period_s;
+        if !(period >= step && period <= MAX_TRIAL_S) {
+            return Err(invalid(
+                "estimator_period_s",
+                format!("{period:?} s: must be in [{step}, {MAX_TRIAL_S}] s"),
+            ));
+        }
+        if !(self.post_failure_s >= 0.0 && self.post_failure_s <= MAX_TRIAL_S) {
+            return Err(invalid(
+                "post_failure_s",
+                format!("{} s: must be in [0, {MAX_TRIAL_S}] s", self.post_failure_s),
+            ));
+        }
+        for d in &self.disturbances {
+            d.check_inside(duration)
+                .map_err(|reason| invalid("disturbance", reason))?;
+        }
+        let slip_deg = self.initial_slip_rad().to_degrees();
+        if !(-MAX_SLIP_DEG..=MAX_SLIP_DEG).contains(&slip_deg) {
+            return Err(invalid(
+                "disturbance",
+                format!("the initial slips add up to {slip_deg}°, above {MAX_SLIP_DEG}°"),
+            ));
+        }
+        Ok(duration)
     }
 
     fn initial_slip_rad(&self) -> f64 {
@@ -145,13 +195,23 @@ pub struct TrialResult {
 }
 
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum TrialError {
     Setup(String),
     /// The closed loop's options or controller were refused (the field is named).
     ClosedLoop(super::closed_loop::ClosedLoopError),
+    /// A value of the trial or the plan outside its limits, found before the run starts.
+    Invalid {
+        what: &'static str,
+        reason: String,
+    },
     Plant {
         time_s: f64,
         message: String,
+    },
+    /// The trial's stop token was set; it had simulated up to `time_s`.
+    Stopped {
+        time_s: f64,
     },
 }
 
@@ -160,14 +220,39 @@ impl std::fmt::Display for TrialError {
         match self {
             TrialError::Setup(m) => write!(f, "trial setup: {m}"),
             TrialError::ClosedLoop(e) => write!(f, "trial setup: {e}"),
+            TrialError::Invalid { what, reason } => write!(f, "invalid {what}: {reason}"),
             TrialError::Plant { time_s, message } => {
                 write!(f, "plant failed at t = {time_s:.2} s: {message}")
             }
+            TrialError::Stopped { time_s } => write!(f, "stopped at t = {time_s:.2} s"),
         }
     }
 }
 
 impl std::error::Error for TrialError {}
+
+fn invalid(what: &'static str, reason: String) -> TrialError {
+    TrialError::Invalid { what, reason }
+}
+
+/// A plan the trial can follow: at least two knots, a finite positive period, finite values.
+fn check_plan(plan: &Plan) -> Result<(), TrialError> {
+    if plan.knots.len() < 2 {
+        let reason = format!("needs at least 2 knots, has {}", plan.knots.len());
+        return Err(invalid("plan", reason));
+    }
+    let period = plan.knot_period_s;
+    if !(period.is_finite() && period > 0.0) {
+        return Err(invalid(
+            "plan",
+            format!("knot period {period} s must be > 0"),
+        ));
+    }
+    if plan.knots.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(invalid("plan", "has non-finite knot values".into()));
+    }
+    Ok(())
+}
 
 fn setup<E: std::fmt::Display>(e: E) -> TrialError {
     TrialError::Setup(e.to_string())
@@ -271,21 +356,16 @@ pub fn run_trial<'a>(
     c: &TrialConfig,
     make: impl FnOnce(&Scenario, Reference, [f64; 3]) -> Result<Box<dyn Controller + 'a>, TrialError>,
 ) -> Result<TrialResult, TrialError> {
+    check_plan(plan)?;
     let reference = Reference::new(plan);
+    let duration = c.check(reference.duration_s())?;
     let theta_s0 = c.initial_slip_rad();
     let start = initial_state(&c.plant_scenario, plan.knots[0][TH_G], theta_s0);
     let start_gripper: [f64; 3] = std::array::from_fn(|i| start.q[GRIPPER + i]);
-    if !(c.estimator_period_s.is_finite() && c.estimator_period_s > 0.0) {
-        return Err(setup(format!(
-            "estimator_period_s = {} must be > 0",
-            c.estimator_period_s
-        )));
-    }
     let mut plant = Plant::new(&c.plant_scenario, &c.plant, start).map_err(setup)?;
     let mut controller = make(nominal, reference.clone(), start_gripper)?;
     let mut perception = Perception::new(c, nominal)?;
     let mut monitor = FailureMonitor::new(plant.pivot_a_m());
-    let duration = c.duration_s.unwrap_or(reference.duration_s());
     let steps = (duration / c.plant.step_s).round() as usize;
     let goal = nominal.task.goal_theta_o_rad;
     let mut rows = Vec::with_capacity(steps);
@@ -293,6 +373,9 @@ pub fn run_trial<'a>(
     let mut last_report = None;
     for k in 0..steps {
         let t = k as f64 * c.plant.step_s;
+        if c.stop.as_ref().is_some_and(StopToken::is_stopped) {
+            return Err(TrialError::Stopped { time_s: t });
+        }
         let theta_t = plant.state().q[TOOL + 2];
         let external: Vec<ExternalForce> = c
             .pulses()
