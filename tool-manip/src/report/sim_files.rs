@@ -18,7 +18,9 @@ pub const SIM_CSV_HEADER: &str =
     "t_s,theta_o_ref_rad,theta_o_rad,theta_o_est_rad,theta_o_est_std_rad,\
 theta_s_rad,theta_s_meas_rad,theta_g_rad,theta_g_ref_rad,f_a_normal_n,f_a_tangential_n,mode_a,\
 f_b_normal_n,f_b_tangential_n,mode_b,grasp_moment_nm,grasp_slipping,pivot_x_m,slip_flag,failure,\
-ctrl_iterations,ctrl_status,ctrl_fallback";
+ctrl_iterations,ctrl_status,ctrl_fallback,\
+gripper_x_m,gripper_y_m,tool_x_m,tool_y_m,theta_t_rad,pivot_y_m,f_a_x_n,f_a_y_n,f_b_x_n,f_b_y_n,\
+f_c_x_n,f_c_y_n,est_pivot_x_m,est_width_m,est_height_m";
 
 /// `timing.csv`: the wall time of each controller solve, the one output that depends on the
 /// machine (everything else is the same bytes for the same inputs and seed).
@@ -41,7 +43,7 @@ pub fn sim_csv(rows: &[TrialRow]) -> String {
     out.push_str(SIM_CSV_HEADER);
     out.push('\n');
     for r in rows {
-        let _ = writeln!(
+        let _ = write!(
             out,
             "{:.3},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e},{},{:.6e},{:.6e},{},{:.6e},{},{:.6e},{},{},{},{},{}",
             r.t_s, r.theta_o_ref_rad, r.theta_o_rad, r.theta_o_est_rad, r.theta_o_est_std_rad,
@@ -52,6 +54,28 @@ pub fn sim_csv(rows: &[TrialRow]) -> String {
             r.ctrl_status,
             r.ctrl_fallback
         );
+        // The replay columns (appended, so older readers of the first 23 keep working).
+        let extra = [
+            r.gripper_m[0],
+            r.gripper_m[1],
+            r.tool_pose[0],
+            r.tool_pose[1],
+            r.tool_pose[2],
+            r.pivot_y_m,
+            r.f_a_world_n[0],
+            r.f_a_world_n[1],
+            r.f_b_world_n[0],
+            r.f_b_world_n[1],
+            r.f_c_world_n[0],
+            r.f_c_world_n[1],
+            r.est_pivot_x_m,
+            r.est_size_m[0],
+            r.est_size_m[1],
+        ];
+        for v in extra {
+            let _ = write!(out, ",{v:.9e}");
+        }
+        out.push('\n');
     }
     out
 }

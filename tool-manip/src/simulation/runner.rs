@@ -7,8 +7,8 @@ use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator,
 use crate::mechanics::{TH_G, TH_O};
 use crate::planner::Plan;
 use crate::plant::{
-    initial_state, ContactMode, ContactPair, ExternalForce, FailureKind, FailureMonitor, Plant,
-    PlantConfig, StepReport, GRIPPER, OBJECT, TOOL,
+    initial_state, Body, ContactMode, ContactPair, ExternalForce, FailureKind, FailureMonitor,
+    Plant, PlantConfig, StepReport, GRIPPER, OBJECT, TOOL,
 };
 use crate::scenario::Scenario;
 use crate::sensors::{
@@ -115,6 +115,18 @@ pub struct TrialRow {
     pub ctrl_solve_time_s: Option<f64>,
     pub ctrl_status: String,
     pub ctrl_fallback: bool,
+    /// Poses and world-frame forces for a replay (`report::animation`): gripper S (x, y),
+    /// tool tip centre c (x, y, θ_T), corner A's height.
+    pub gripper_m: [f64; 2],
+    pub tool_pose: [f64; 3],
+    pub pivot_y_m: f64,
+    /// Forces on the object at A (floor) and at B (tool), and gripper → tool at S, Σ_W (N).
+    pub f_a_world_n: [f64; 2],
+    pub f_b_world_n: [f64; 2],
+    pub f_c_world_n: [f64; 2],
+    /// The estimator's p̂_A,x and r̂_O = (ŵ, ĥ) (NaN before its first estimate).
+    pub est_pivot_x_m: f64,
+    pub est_size_m: [f64; 2],
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -403,7 +415,44 @@ fn row(
         ctrl_solve_time_s: None,
         ctrl_status: String::new(),
         ctrl_fallback: false,
+        gripper_m: [report.q[GRIPPER], report.q[GRIPPER + 1]],
+        tool_pose: [report.q[TOOL], report.q[TOOL + 1], report.q[TOOL + 2]],
+        pivot_y_m: report.pivot_a_m[1],
+        f_a_world_n: world_force_on_object(report, |p| {
+            matches!(p, ContactPair::FloorObject { .. })
+        }),
+        f_b_world_n: world_force_on_object(report, ContactPair::is_tool_object),
+        f_c_world_n: rotate(
+            report.q[GRIPPER + 2],
+            [report.grasp_wrench[0], report.grasp_wrench[1]],
+        ),
+        est_pivot_x_m: estimate.map_or(f64::NAN, |e| e.pivot_m[0]),
+        est_size_m: estimate.map_or([f64::NAN; 2], |e| e.size_m),
     }
+}
+
+/// Σ_W force on the object over the contacts matching `pick`: a contact reports the force on
+/// its vertex body, so a tool vertex on an object edge counts with the opposite sign.
+fn world_force_on_object(report: &StepReport, pick: impl Fn(&ContactPair) -> bool) -> [f64; 2] {
+    let mut sum = [0.0; 2];
+    for c in report.contacts.iter().filter(|c| pick(&c.pair)) {
+        let sign = match c.pair {
+            ContactPair::ToolObject {
+                vertex_body: Body::Tool,
+                ..
+            } => -1.0,
+            _ => 1.0,
+        };
+        let f = c.force_world_n();
+        sum[0] += sign * f[0];
+        sum[1] += sign * f[1];
+    }
+    sum
+}
+
+fn rotate(theta_rad: f64, v: [f64; 2]) -> [f64; 2] {
+    let (s, c) = theta_rad.sin_cos();
+    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
 fn summarise(
