@@ -49,6 +49,18 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Run the paper's experiments in simulation (Table II; Figs. 4-5).
     Experiment(ExperimentArgs),
+    /// Render an animated replay of a plan or a simulated trial: animation.gif and a
+    /// self-contained animation.html (play/pause, speed, time slider; `#t=SECONDS` in the URL
+    /// opens it paused at that time).
+    ///
+    /// DIR holds sim.csv + summary.json (from `simulate`) or plan.csv + plan.json (from
+    /// `plan`). The scene is drawn to scale in the world frame: floor, the true box, the
+    /// estimator's box (blue outline) with the 95 % band of its corner B (light blue arc), the
+    /// plan's pose (grey), tool and gripper fingers, contact points A, B, C with force arrows
+    /// (green stick, orange slip), disturbance forces (purple), a clock, the trial's events and
+    /// a θ_S timeline. A bad directory, a truncated CSV or a NaN where a value is needed is
+    /// invalid input (exit 2), named by file and line, and nothing is written.
+    Animate(AnimateArgs),
     /// Print a man page (roff) for the tool or one of its commands.
     Man(ManArgs),
     /// Print a shell completion script.
@@ -86,6 +98,10 @@ pub struct PlanArgs {
     #[arg(long, value_name = "N", default_value_t = 0,
           value_parser = clap::value_parser!(i32).range(0..=12))]
     pub print_level: i32,
+    /// Also write animation.gif and animation.html of the plan into the output directory,
+    /// with the defaults of `animate`.
+    #[arg(long)]
+    pub animate: bool,
 }
 
 #[derive(Debug, Args)]
@@ -161,6 +177,10 @@ pub struct SimulateArgs {
     /// timing.csv (the wall time of each controller solve, the one machine-dependent file).
     #[arg(long, value_name = "DIR", default_value = "out/sim")]
     pub out: PathBuf,
+    /// Also write animation.gif and animation.html into the output directory, with the
+    /// defaults of `animate` (run `animate` for other settings).
+    #[arg(long)]
+    pub animate: bool,
 }
 
 /// Controllers available to `simulate`.
@@ -310,6 +330,29 @@ pub struct CalibrateArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct AnimateArgs {
+    /// Directory holding sim.csv + summary.json or plan.csv + plan.json.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Directory for animation.gif and animation.html (default: DIR).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Frames per second of playback (the GIF's frame rate; at most 100).
+    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    pub fps: f64,
+    /// Simulated seconds per second of playback: a frame every SPEED/FPS simulated seconds
+    /// (default: a frame every 2 s, a 200 s trial in 10 s and 101 frames).
+    #[arg(long, value_name = "X", default_value_t = 20.0)]
+    pub speed: f64,
+    /// Frame width in pixels.
+    #[arg(long, value_name = "PX", default_value_t = 640)]
+    pub width: u32,
+    /// Frame height in pixels (header and θ_S timeline included).
+    #[arg(long, value_name = "PX", default_value_t = 520)]
+    pub height: u32,
+}
+
+#[derive(Debug, Args)]
 pub struct ManArgs {
     /// The command whose page to print (default: the page of the whole tool).
     #[arg(value_enum, value_name = "COMMAND")]
@@ -324,6 +367,7 @@ pub enum ManPage {
     CheckDerivatives,
     Simulate,
     Experiment,
+    Animate,
     Man,
     Completions,
 }

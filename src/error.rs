@@ -4,6 +4,7 @@ use std::fmt;
 use std::process::ExitCode;
 
 use tool_manip::planner::PlanError;
+use tool_manip::report::animation::AnimationError;
 use tool_manip::scenario::ScenarioError;
 
 /// Why a command failed; the variant decides the exit status (documented in `--help`).
@@ -57,5 +58,16 @@ impl From<PlanError> for CliError {
 impl From<std::io::Error> for CliError {
     fn from(e: std::io::Error) -> Self {
         CliError::Other(e.to_string())
+    }
+}
+
+/// Bad files or options are the user's input (exit 2); a failed write is exit 1.
+impl From<AnimationError> for CliError {
+    fn from(e: AnimationError) -> Self {
+        if e.is_invalid_input() {
+            CliError::InvalidInput(e.to_string())
+        } else {
+            CliError::Other(e.to_string())
+        }
     }
 }

@@ -31,6 +31,7 @@ fn man_page(page: Option<ManPage>) -> &'static str {
         Some(ManPage::CheckDerivatives) => generated!("tool-manip-check-derivatives.1"),
         Some(ManPage::Simulate) => generated!("tool-manip-simulate.1"),
         Some(ManPage::Experiment) => generated!("tool-manip-experiment.1"),
+        Some(ManPage::Animate) => generated!("tool-manip-animate.1"),
         Some(ManPage::Man) => generated!("tool-manip-man.1"),
         Some(ManPage::Completions) => generated!("tool-manip-completions.1"),
     }

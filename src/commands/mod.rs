@@ -1,5 +1,6 @@
 //! One module per subcommand; each `run` returns the exit status or a [`CliError`].
 
+mod animate;
 mod catalog;
 mod check_derivatives;
 mod docs;
@@ -21,6 +22,7 @@ pub fn run(command: &Command) -> Result<ExitCode, CliError> {
         Command::CheckDerivatives(args) => check_derivatives::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Experiment(args) => experiment::run(args),
+        Command::Animate(args) => animate::run(args),
         Command::Man(args) => docs::man(args),
         Command::Completions(args) => docs::completions(args),
     }

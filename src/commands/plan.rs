@@ -4,6 +4,7 @@ use std::fmt::Write;
 use std::process::ExitCode;
 
 use tool_manip::planner::{self, Plan, PlannerOptions};
+use tool_manip::report::animation::AnimationOptions;
 use tool_manip::report::{write_plan_files, PlanFiles};
 
 use crate::cli::PlanArgs;
@@ -20,6 +21,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, CliError> {
     let plan = planner::plan(&scenario, &options)?;
     let files = write_plan_files(&plan, &scenario, &args.out)?;
     print_text(&summary(&plan, &files))?;
+    if args.animate {
+        let started = std::time::Instant::now();
+        let files = super::animate::render(&args.out, &args.out, &AnimationOptions::default())?;
+        print_text(&super::animate::summary(&files, started.elapsed()))?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 

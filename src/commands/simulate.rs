@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use tool_manip::experiments::{run_closed_loop, run_controller};
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::plant::randomized;
+use tool_manip::report::animation::AnimationOptions;
 use tool_manip::report::{write_sim_files, SimFiles};
 use tool_manip::sensors::FaultConfig;
 use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialResult};
@@ -49,6 +50,11 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         &args.out,
     )?;
     print_text(&summary(&result, &files))?;
+    if args.animate {
+        let started = std::time::Instant::now();
+        let files = super::animate::render(&args.out, &args.out, &AnimationOptions::default())?;
+        print_text(&super::animate::summary(&files, started.elapsed()))?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 

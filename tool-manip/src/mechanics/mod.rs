@@ -13,7 +13,7 @@ pub mod knot;
 pub mod statics;
 
 #[cfg(test)]
-mod testing;
+pub(crate) mod testing;
 
 pub use checks::{
     goal_screen, knot_violations, start_screen, Condition, DeltaWindow, KnotLimits, Violation,

@@ -5,10 +5,12 @@
 //! * [`plan_files`] and [`plan_plot`]: `plan.csv`, `plan.json` and `plan.svg` of one [`Plan`];
 //! * [`catalog_outcome`] and [`catalog_files`]: the classified catalogue sweep and its
 //!   `catalog.csv` / `catalog.md`;
-//! * [`sim_files`]: `sim.csv`, `summary.json` and the plots of one simulated trial.
+//! * [`sim_files`]: `sim.csv`, `summary.json` and the plots of one simulated trial;
+//! * [`animation`]: the animated replay (GIF and HTML) of a plan or a trial.
 //!
 //! [`Plan`]: crate::planner::Plan
 
+pub mod animation;
 pub mod catalog_files;
 pub mod catalog_outcome;
 pub mod plan_files;
