@@ -37,8 +37,12 @@ pub fn render(
 ) -> Result<AnimationFiles, CliError> {
     let started = Instant::now();
     let mut bar: Option<Progress> = None;
+    let mut shown_percent = None;
     let mut progress = |done: usize, total: usize| {
-        if started.elapsed() >= QUIET_FOR {
+        // Redrawn once a percent, so a log of stderr stays short.
+        let percent = done * 100 / total.max(1);
+        if started.elapsed() >= QUIET_FOR && shown_percent != Some(percent) {
+            shown_percent = Some(percent);
             bar.get_or_insert_with(|| Progress::new(total))
                 .show(done, "frames");
         }
