@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator, ToolKinematics};
 use crate::mechanics::{TH_G, TH_O};
+use crate::planar::rotate;
 use crate::planner::Plan;
 use crate::plant::{
     initial_state, Body, ContactMode, ContactPair, ExternalForce, FailureKind, FailureMonitor,
@@ -448,11 +449,6 @@ fn world_force_on_object(report: &StepReport, pick: impl Fn(&ContactPair) -> boo
         sum[1] += sign * f[1];
     }
     sum
-}
-
-fn rotate(theta_rad: f64, v: [f64; 2]) -> [f64; 2] {
-    let (s, c) = theta_rad.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
 fn summarise(

@@ -2,7 +2,8 @@
 //! from the plant's own polygons, the estimator's ghost box with its 95 % band, the faint
 //! reference pose, contact points with force arrows, the disturbance, clock and events.
 
-use crate::plant::{Body, ContactMode, Polygon, Vec2};
+use crate::planar::{add, rotate, Vec2};
+use crate::plant::{Body, ContactMode, Polygon};
 use crate::scenario::Scenario;
 
 use super::error::AnimationError;
@@ -155,14 +156,8 @@ fn bounds(points: impl Iterator<Item = Vec2>) -> [f64; 4] {
     )
 }
 
-fn rotate(theta: f64, v: Vec2) -> Vec2 {
-    let (s, c) = theta.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
-
 fn to_world(pose: [f64; 3], v: Vec2) -> Vec2 {
-    let r = rotate(pose[2], v);
-    [pose[0] + r[0], pose[1] + r[1]]
+    add([pose[0], pose[1]], rotate(pose[2], v))
 }
 
 impl Animation {

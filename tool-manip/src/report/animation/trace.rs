@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use crate::mechanics::{knot_points, NV};
+use crate::planar::rotate;
 use crate::plant::ContactMode;
 use crate::scenario::Scenario;
 use crate::simulation::{parse_disturbance, Disturbance, ForcePulse};
@@ -314,11 +315,6 @@ fn load_plan(csv: &Path, json_path: &Path) -> Result<Trace, AnimationError> {
         pulses: Vec::new(),
         initial_slip_rad: None,
     })
-}
-
-fn rotate(theta: f64, v: [f64; 2]) -> [f64; 2] {
-    let (s, c) = theta.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
 /// A knot placed in Σ_W with the planner's own kinematics ([`knot_points`], p_A at the
