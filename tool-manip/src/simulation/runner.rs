@@ -474,7 +474,10 @@ fn summarise(
     let errors = &perception.errors;
     let count = errors.len() as f64;
     let rms = (errors.iter().map(|(e, _)| e * e).sum::<f64>() / count).sqrt();
-    let covered = errors.iter().filter(|(e, std)| e.abs() <= 1.96 * std).count();
+    let covered = errors
+        .iter()
+        .filter(|(e, std)| e.abs() <= 1.96 * std)
+        .count();
     let coverage = covered as f64 / count;
     TrialSummary {
         success: failure.is_none() && (final_theta_o - goal).abs() < SUCCESS_TOLERANCE_RAD,

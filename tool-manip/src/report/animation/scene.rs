@@ -526,8 +526,10 @@ mod tests {
     use crate::report::{plan_csv, plan_json};
 
     /// P0's reference plan written as `plan` would, read back as a trace.
-    fn p0_trace() -> Trace {
-        let dir = std::env::temp_dir().join(format!("tool-manip-anim-{}", std::process::id()));
+    /// `name` keeps the directories of tests running in parallel apart.
+    fn p0_trace(name: &str) -> Trace {
+        let dir =
+            std::env::temp_dir().join(format!("tool-manip-anim-{name}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let plan = Plan {
             knots: p0_reference(),
@@ -551,7 +553,7 @@ mod tests {
 
     #[test]
     fn plan_frames_put_the_tool_tip_on_b_and_the_box_to_scale() {
-        let trace = p0_trace();
+        let trace = p0_trace("frames");
         assert_eq!(trace.kind, TraceKind::Plan);
         assert_eq!(trace.samples.len(), 161);
         let a = Animation::build(&trace, &AnimationOptions::default()).unwrap();
@@ -580,7 +582,7 @@ mod tests {
 
     #[test]
     fn bad_options_name_the_flag() {
-        let trace = p0_trace();
+        let trace = p0_trace("options");
         for (options, flag) in [
             (
                 AnimationOptions {
