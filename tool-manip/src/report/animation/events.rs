@@ -86,3 +86,93 @@ fn runs(trace: &Trace, flag: impl Fn(&super::trace::Sample) -> bool) -> Vec<(f64
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use crate::simulation::ForcePulse;
+
+    use super::super::trace::{Sample, TraceKind};
+
+    fn sample(t_s: f64, slip_flag: bool, grasp_slip: bool, failure: bool) -> Sample {
+        Sample {
+            t_s,
+            object_pose: [0.0; 3],
+            tool_pose: [0.0; 3],
+            gripper_pose: [0.0; 3],
+            theta_s_rad: 0.0,
+            theta_s_meas_rad: f64::NAN,
+            reference_rad: [0.0; 2],
+            estimate: None,
+            forces_n: [[0.0; 2]; 3],
+            modes: [
+                ContactMode::Stick,
+                ContactMode::Stick,
+                if grasp_slip {
+                    ContactMode::Slip
+                } else {
+                    ContactMode::Stick
+                },
+            ],
+            slip_flag,
+            failure: failure.then(|| "contact lost".to_owned()),
+        }
+    }
+
+    #[test]
+    fn flags_merge_into_runs_and_the_failure_names_its_reason() {
+        // Slip flag on at 1.0-1.5 s and again at 2.0 s (gap 0.5 s: one run), then at 5 s.
+        let flags = [1.0, 1.5, 2.0, 5.0];
+        let samples: Vec<Sample> = (0..=80)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                let on = flags.iter().any(|f| (f - t).abs() < 1e-9);
+                sample(t, on, (3.0..3.35).contains(&t), t >= 7.0)
+            })
+            .collect();
+        let trace = Trace {
+            kind: TraceKind::Trial,
+            scenario: Scenario::p0(),
+            samples,
+            pulses: vec![ForcePulse {
+                body: Body::Tool,
+                start_s: 2.5,
+                duration_s: 0.5,
+                peak_n: -1.0,
+                direction: [1.0, 0.0],
+                point_body_m: [0.0, -0.05],
+            }],
+            initial_slip_rad: Some(10f64.to_radians()),
+        };
+        let events = events(&trace);
+        let summary: Vec<_> = events
+            .iter()
+            .map(|e| (e.kind, e.start_s, e.end_s, e.label.as_str()))
+            .collect();
+        assert_eq!(summary.len(), 6, "{summary:?}");
+        assert_eq!(
+            summary[0],
+            (EventKind::Disturbance, 0.0, 0.0, "initial slip +10.0 deg")
+        );
+        assert_eq!(
+            summary[1],
+            (EventKind::Slip, 1.0, 2.0, "estimator slip flag")
+        );
+        assert_eq!(
+            summary[2],
+            (EventKind::Disturbance, 2.5, 3.0, "knock on tool -1.00 N")
+        );
+        assert_eq!(summary[3].0, EventKind::Slip);
+        assert_eq!(summary[3].3, "tool slips in grasp");
+        assert!((summary[3].1 - 3.0).abs() < 1e-9 && (summary[3].2 - 3.3).abs() < 1e-9);
+        assert_eq!(
+            summary[4],
+            (EventKind::Slip, 5.0, 5.0, "estimator slip flag")
+        );
+        assert_eq!(
+            summary[5],
+            (EventKind::Failure, 7.0, 8.0, "FAILED: contact lost")
+        );
+    }
+}

@@ -243,8 +243,14 @@ impl Animation {
             if e.kind == EventKind::Failure {
                 out.push(Shape::line([x0, t], [x0, b], color, 2.0));
             } else {
+                // Disturbances on the top lane, slips below them.
+                let y = if e.kind == EventKind::Slip {
+                    t + 6.0
+                } else {
+                    t
+                };
                 out.push(Shape::Polygon {
-                    points: vec![[x0, t], [x1, t], [x1, t + 5.0], [x0, t + 5.0]],
+                    points: vec![[x0, y], [x1, y], [x1, y + 5.0], [x0, y + 5.0]],
                     fill: Some(color),
                     stroke: None,
                 });
@@ -445,13 +451,20 @@ impl Animation {
             Color::Ink,
             HEADER_TEXT,
         )];
-        // The latest event that has started: the failure stays, others while they last.
-        let current = self
-            .events
-            .iter()
-            .rev()
-            .filter(|e| e.start_s <= t + 1e-9)
-            .find(|e| e.kind == EventKind::Failure || t <= e.end_s + 2.0);
+        // One line: the failure once it has happened, else a disturbance while it lasts, else
+        // the latest slip (each lingers 2 s after its end so a frame can catch it).
+        let started = |e: &&Event| e.start_s <= t + 1e-9;
+        let lasting = |e: &&Event| e.kind == EventKind::Failure || t <= e.end_s + 2.0;
+        let current = [EventKind::Failure, EventKind::Disturbance, EventKind::Slip]
+            .into_iter()
+            .find_map(|kind| {
+                self.events
+                    .iter()
+                    .rev()
+                    .filter(started)
+                    .filter(lasting)
+                    .find(|e| e.kind == kind)
+            });
         if let Some(e) = current {
             out.push(Shape::text(
                 [8.0, 26.0],
