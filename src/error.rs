@@ -4,6 +4,7 @@ use std::fmt;
 use std::process::ExitCode;
 
 use tool_manip::planner::PlanError;
+use tool_manip::report::animation::AnimationError;
 use tool_manip::report::OutputError;
 use tool_manip::scenario::ScenarioError;
 use tool_manip::simulation::TrialError;
@@ -78,12 +79,23 @@ impl From<OutputError> for CliError {
     }
 }
 
+/// Bad files or options are the user's input (exit 2); a failed write is exit 1.
+impl From<AnimationError> for CliError {
+    fn from(e: AnimationError) -> Self {
+        if e.is_invalid_input() {
+            CliError::InvalidInput(e.to_string())
+        } else {
+            CliError::Other(e.to_string())
+        }
+    }
+}
+
 /// A trial's settings out of range are the user's input; a plant or MPC that fails mid-run is a
 /// solver failure; a stop request is an interruption.
 impl From<TrialError> for CliError {
     fn from(e: TrialError) -> Self {
         match e {
-            TrialError::Invalid { .. } | TrialError::Setup(_) => {
+            TrialError::Invalid { .. } | TrialError::Setup(_) | TrialError::ClosedLoop(_) => {
                 CliError::InvalidInput(e.to_string())
             }
             TrialError::Stopped { .. } => CliError::Interrupted(e.to_string()),

@@ -7,9 +7,11 @@
 //!   `catalog.csv` / `catalog.md`;
 //! * [`sim_files`]: `sim.csv`, `summary.json` and the plots of one simulated trial;
 //! * [`output_dir`]: every command's output directory, staged and renamed into place whole.
+//! * [`animation`]: the animated replay (GIF and HTML) of a plan or a trial.
 //!
 //! [`Plan`]: crate::planner::Plan
 
+pub mod animation;
 pub mod catalog_files;
 pub mod catalog_outcome;
 pub mod output_dir;
