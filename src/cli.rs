@@ -209,9 +209,9 @@ pub enum Controller {
     /// Tactile estimator + MPC (9) at N = 160, re-planning every 0.5 s (the paper's closed loop).
     ClosedLoop,
     /// Not in the paper: the closed loop with the MPC's grasp moment bounded by ½ m_max
-    /// (0.0445 N·m for P0; the offline plan unchanged). Under Disturbance 2 it won 94/100 vs
-    /// 48/100 at 40 s but 45/100 vs 67/100 at 150 s (README, Table II section); the --mpc-*
-    /// and --transient-* flags change it further.
+    /// (0.0445 N·m for P0; the offline plan unchanged). It helps against Disturbance 2 at
+    /// 40 s and hurts at 150 s (docs/table2.md has the measurements); the --mpc-* and
+    /// --transient-* flags change it further.
     RobustClosedLoop,
 }
 

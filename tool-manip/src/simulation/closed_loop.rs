@@ -161,8 +161,8 @@ impl ClosedLoopOptions {
     /// The robust variant (`--controller robust-closed-loop`): the MPC may use a bounded
     /// grasp moment |m_G| ≤ ½ m_max (MODEL.md §2.13's suggested margin; m_max = 2 μ_C F_N r̄
     /// of the nominal grasp, 0.089 N·m for P0), everything else as the paper. The offline
-    /// plan is unchanged. Chosen from the Disturbance 2 screen in the README's Table II
-    /// section, which also says where it hurts.
+    /// plan is unchanged. Chosen from the Disturbance 2 screen in docs/table2.md, which also
+    /// says where it hurts.
     pub fn robust() -> Self {
         let grasp = crate::plant::PlantConfig::default();
         let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
