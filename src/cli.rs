@@ -333,7 +333,8 @@ pub struct Table2Args {
     /// (default: the paper's open-loop,closed-loop).
     #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
     pub controllers: Vec<Controller>,
-    /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150 (default: all).
+    /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150, nominal (the
+    /// randomised plant with no disturbance) (default: all).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub cells: Vec<String>,
     /// A wall-clock budget of each MPC solve in ms, for real-time use (default: none).

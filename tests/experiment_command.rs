@@ -17,7 +17,11 @@ fn table2_with_two_trials_writes_json_and_markdown() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("table2.json")).unwrap()).unwrap();
     let results = json["results"].as_array().unwrap();
-    assert_eq!(results.len(), 10, "5 disturbances × open/closed loop");
+    assert_eq!(
+        results.len(),
+        12,
+        "5 disturbances and the nominal row × open/closed loop"
+    );
     for r in results {
         assert_eq!(r["trials"], 2);
         let successes = r["successes"].as_u64().unwrap();
@@ -41,6 +45,12 @@ fn table2_with_two_trials_writes_json_and_markdown() {
         5,
         "{md}"
     );
+    // The nominal row: the randomised plant alone, which both loops must win.
+    let nominal = md
+        .lines()
+        .find(|l| l.starts_with("| No disturbance"))
+        .expect("the nominal row");
+    assert_eq!(nominal.matches("2/2").count(), 2, "{nominal}");
     assert!(stdout(&out).contains("closed loop"));
 }
 

@@ -28,8 +28,9 @@ pub struct Cell {
     pub disturbances: Vec<String>,
 }
 
-/// The rows of Table II, in the paper's order; `d2_knock_n` gives the knock
-/// of Disturbance 2 at 40 s and at 150 s.
+/// The rows of Table II, in the paper's order, then one the paper does not have: the
+/// randomised plant with no disturbance (every failure there is the controller's own).
+/// `d2_knock_n` gives the knock of Disturbance 2 at 40 s and at 150 s.
 pub fn cells(d2_knock_n: [f64; 2]) -> Vec<Cell> {
     let d1 = [5, 10, 15].map(|deg| Cell {
         group: "Disturbance 1",
@@ -41,7 +42,12 @@ pub fn cells(d2_knock_n: [f64; 2]) -> Vec<Cell> {
         label: format!("unexpected contact at t = {t} s"),
         disturbances: vec![knock_spec(t, f)],
     });
-    d1.into_iter().chain(d2).collect()
+    let nominal = Cell {
+        group: "No disturbance",
+        label: "randomised plant only".to_owned(),
+        disturbances: Vec::new(),
+    };
+    d1.into_iter().chain(d2).chain([nominal]).collect()
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -167,7 +173,7 @@ pub struct Table2Config {
     pub workers: usize,
     /// The columns, in order (default: open loop, closed loop).
     pub controllers: Vec<Table2Controller>,
-    /// Indices into [`cells`] of the rows to run (default: all five).
+    /// Indices into [`cells`] of the rows to run (default: all six).
     pub cells: Vec<usize>,
 }
 
@@ -242,7 +248,7 @@ impl Table2Controller {
 }
 
 /// Row names accepted by `--cells`, in the order of [`cells`].
-pub const CELL_NAMES: [&str; 5] = ["d1-5", "d1-10", "d1-15", "d2-40", "d2-150"];
+pub const CELL_NAMES: [&str; 6] = ["d1-5", "d1-10", "d1-15", "d2-40", "d2-150", "nominal"];
 
 /// One trial's outcome; `None` when `stop` ended it before it finished.
 fn trial(
