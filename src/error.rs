@@ -95,9 +95,10 @@ impl From<AnimationError> for CliError {
 impl From<TrialError> for CliError {
     fn from(e: TrialError) -> Self {
         match e {
-            TrialError::Invalid { .. } | TrialError::Setup(_) | TrialError::ClosedLoop(_) => {
-                CliError::InvalidInput(e.to_string())
-            }
+            TrialError::Invalid { .. }
+            | TrialError::Setup(_)
+            | TrialError::Disturbance(_)
+            | TrialError::ClosedLoop(_) => CliError::InvalidInput(e.to_string()),
             TrialError::Stopped { .. } => CliError::Interrupted(e.to_string()),
             _ => CliError::Infeasible(e.to_string()),
         }

@@ -45,7 +45,7 @@ fn sweep_row(
 ) -> Result<SweepRow, TrialError> {
     let mut c = TrialConfig::new(scenario);
     let d = parse_disturbance(&knock_spec(time_s, knock_n), scenario)
-        .map_err(|e| TrialError::Setup(e.to_string()))?;
+        .map_err(TrialError::Disturbance)?;
     c.disturbances = vec![d];
     let r = run_open_loop(scenario, plan, &c)?;
     let slip = r
@@ -90,8 +90,11 @@ pub fn calibrate_knock(
             });
         }
     }
-    Err(TrialError::Setup(format!(
-        "no knock up to {:.2} N slips the grasp at t = {time_s} s",
-        FIRST_KNOCK_N + KNOCK_STEP_N * MAX_STEPS as f64
-    )))
+    Err(TrialError::Setup(
+        format!(
+            "no knock up to {:.2} N slips the grasp at t = {time_s} s",
+            FIRST_KNOCK_N + KNOCK_STEP_N * MAX_STEPS as f64
+        )
+        .into(),
+    ))
 }

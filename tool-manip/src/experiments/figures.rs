@@ -82,7 +82,7 @@ impl FiguresConfig {
         trial_seeds(self.base_seed, self.trials)?;
         for c in conditions(self.d2_knock_n) {
             for spec in &c.disturbances {
-                parse_disturbance(spec, scenario).map_err(|e| TrialError::Setup(e.to_string()))?;
+                parse_disturbance(spec, scenario).map_err(TrialError::Disturbance)?;
             }
         }
         Ok(())
@@ -219,7 +219,7 @@ fn trial(
     c.stop = stop.cloned();
     for spec in &condition.disturbances {
         c.disturbances
-            .push(parse_disturbance(spec, scenario).map_err(|e| TrialError::Setup(e.to_string()))?);
+            .push(parse_disturbance(spec, scenario).map_err(TrialError::Disturbance)?);
     }
     run_controller(scenario, plan, &c, condition.kind)
 }

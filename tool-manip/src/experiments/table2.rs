@@ -305,7 +305,7 @@ pub fn trial_config(
     c.plant = r.config(&c.plant);
     c.plant_scenario = r.scenario;
     for spec in specs {
-        let d = parse_disturbance(spec, scenario).map_err(|e| TrialError::Setup(e.to_string()))?;
+        let d = parse_disturbance(spec, scenario).map_err(TrialError::Disturbance)?;
         c.disturbances.push(d);
     }
     Ok(c)

@@ -16,12 +16,35 @@ pub enum MpcError {
         reason: String,
     },
     Scenario(ScenarioError),
-    /// The reference has no duration (a plan with fewer than two knots) or a non-finite knot.
-    Reference(String),
+    /// The reference is unusable.
+    Reference(ReferenceError),
     /// Ipopt rejected an option.
     Option(OptionError),
     /// The Ipopt application could not be created.
     Solver(ProblemError),
+}
+
+/// Why a plan cannot serve as the MPC's reference.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReferenceError {
+    /// No duration: a plan with fewer than two knots.
+    TooShort { duration_s: f64 },
+    /// A knot is not finite.
+    NonFinite,
+}
+
+impl fmt::Display for ReferenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::TooShort { duration_s } => {
+                write!(
+                    f,
+                    "duration {duration_s} s: the plan needs at least two knots"
+                )
+            }
+            Self::NonFinite => write!(f, "non-finite knot"),
+        }
+    }
 }
 
 impl MpcError {

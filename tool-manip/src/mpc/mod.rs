@@ -38,7 +38,7 @@ pub mod shift;
 
 pub use command::CommandGeometry;
 pub use controller::{CommandSource, MpcController, MpcStatus, MpcStep, StepProblem};
-pub use error::MpcError;
+pub use error::{MpcError, ReferenceError};
 pub use nlp::{mpc_rate_bounds_rad, MpcCost, MpcLayout, MpcNlp, SLACKS};
 pub use options::{MpcOptions, MpcSolverOptions, CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS};
 pub use parameters::{HorizonReference, MpcMeasurement, MpcParameters};

@@ -5,7 +5,7 @@
 use crate::mechanics::{NV, TH_G, TH_O, TH_T};
 use crate::planner::Reference;
 
-use super::error::MpcError;
+use super::error::{MpcError, ReferenceError};
 
 /// The state the MPC starts from at step t, in Σ_W (rad, m).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,13 +87,13 @@ impl HorizonReference {
     ) -> Result<Self, MpcError> {
         let duration = reference.duration_s();
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(MpcError::Reference(format!(
-                "duration {duration} s: the plan needs at least two knots"
-            )));
+            return Err(MpcError::Reference(ReferenceError::TooShort {
+                duration_s: duration,
+            }));
         }
         let ends = [reference.at(0.0), reference.at(duration)];
         if ends.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(MpcError::Reference("non-finite knot".into()));
+            return Err(MpcError::Reference(ReferenceError::NonFinite));
         }
         Ok(Self {
             reference,

@@ -210,7 +210,10 @@ pub struct TrialResult {
 #[derive(Debug)]
 #[non_exhaustive]
 pub enum TrialError {
-    Setup(String),
+    /// A sensor, estimator or plant configuration was refused; the cause is kept as source.
+    Setup(Box<dyn std::error::Error + Send + Sync>),
+    /// A disturbance spec was refused.
+    Disturbance(super::disturbance::DisturbanceError),
     /// The closed loop's options or controller were refused (the field is named).
     ClosedLoop(super::closed_loop::ClosedLoopError),
     /// A value of the trial or the plan outside its limits, found before the run starts.
@@ -232,6 +235,7 @@ impl std::fmt::Display for TrialError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             TrialError::Setup(m) => write!(f, "trial setup: {m}"),
+            TrialError::Disturbance(e) => write!(f, "trial setup: {e}"),
             TrialError::ClosedLoop(e) => write!(f, "trial setup: {e}"),
             TrialError::Invalid { what, reason } => write!(f, "invalid {what}: {reason}"),
             TrialError::Plant { time_s, message } => {
@@ -242,7 +246,16 @@ impl std::fmt::Display for TrialError {
     }
 }
 
-impl std::error::Error for TrialError {}
+impl std::error::Error for TrialError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            TrialError::Setup(e) => Some(e.as_ref()),
+            TrialError::Disturbance(e) => Some(e),
+            TrialError::ClosedLoop(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 fn invalid(what: &'static str, reason: String) -> TrialError {
     TrialError::Invalid { what, reason }
@@ -267,8 +280,8 @@ fn check_plan(plan: &Plan) -> Result<(), TrialError> {
     Ok(())
 }
 
-fn setup<E: std::fmt::Display>(e: E) -> TrialError {
-    TrialError::Setup(e.to_string())
+fn setup<E: Into<Box<dyn std::error::Error + Send + Sync>>>(e: E) -> TrialError {
+    TrialError::Setup(e.into())
 }
 
 /// Latest sensor readings and the estimator, updated as the plant steps.
