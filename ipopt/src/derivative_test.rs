@@ -5,10 +5,9 @@ use std::fs;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::nlp::{Nlp, Scaling};
+use crate::nlp::Nlp;
 use crate::solver::Solver;
-use crate::sparsity::Sparsity;
-use crate::{EvalError, OptionError, OptionValue, ProblemError, SolveError};
+use crate::{OptionError, OptionValue, ProblemError, SolveError};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Order {
@@ -172,51 +171,11 @@ struct AtPoint<'a, P: ?Sized> {
 }
 
 impl<P: Nlp + ?Sized> Nlp for AtPoint<'_, P> {
-    fn num_variables(&self) -> usize {
-        self.inner.num_variables()
-    }
-    fn num_constraints(&self) -> usize {
-        self.inner.num_constraints()
-    }
-    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
-        self.inner.variable_bounds(lower, upper)
-    }
-    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
-        self.inner.constraint_bounds(lower, upper)
-    }
+    crate::forward_to_inner!(inner: num_variables, num_constraints, variable_bounds,
+        constraint_bounds, jacobian_sparsity, hessian_sparsity, scaling, objective, gradient,
+        constraints, jacobian_values, hessian_values);
     fn initial_point(&self, x: &mut [f64]) {
         x.copy_from_slice(self.x)
-    }
-    fn jacobian_sparsity(&self) -> Sparsity {
-        self.inner.jacobian_sparsity()
-    }
-    fn hessian_sparsity(&self) -> Option<Sparsity> {
-        self.inner.hessian_sparsity()
-    }
-    fn scaling(&self) -> Option<Scaling> {
-        self.inner.scaling()
-    }
-    fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, EvalError> {
-        self.inner.objective(x, new_x)
-    }
-    fn gradient(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.gradient(x, new_x, g)
-    }
-    fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.constraints(x, new_x, g)
-    }
-    fn jacobian_values(&mut self, x: &[f64], new_x: bool, v: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.jacobian_values(x, new_x, v)
-    }
-    fn hessian_values(
-        &mut self,
-        x: &[f64],
-        new_x: bool,
-        s: f64,
-        l: &[f64],
-        v: &mut [f64],
-    ) -> Result<(), EvalError> {
-        self.inner.hessian_values(x, new_x, s, l, v)
     }
 }
 

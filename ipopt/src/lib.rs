@@ -19,6 +19,7 @@ mod callbacks;
 pub mod derivative_test;
 mod error;
 pub mod fd;
+mod forward;
 mod lock;
 mod nlp;
 mod observer;

@@ -581,12 +581,9 @@ fn overlay(values: &mut [f64], overrides: &[Option<f64>]) {
 }
 
 impl<P: Nlp> Nlp for Rebound<P> {
-    fn num_variables(&self) -> usize {
-        self.inner.num_variables()
-    }
-    fn num_constraints(&self) -> usize {
-        self.inner.num_constraints()
-    }
+    crate::forward_to_inner!(inner: num_variables, num_constraints, initial_point,
+        jacobian_sparsity, hessian_sparsity, scaling, objective, gradient, constraints,
+        jacobian_values, hessian_values);
     fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
         self.inner.variable_bounds(lower, upper);
         overlay(lower, &self.x_l);
@@ -596,40 +593,6 @@ impl<P: Nlp> Nlp for Rebound<P> {
         self.inner.constraint_bounds(lower, upper);
         overlay(lower, &self.g_l);
         overlay(upper, &self.g_u);
-    }
-    fn initial_point(&self, x: &mut [f64]) {
-        self.inner.initial_point(x)
-    }
-    fn jacobian_sparsity(&self) -> Sparsity {
-        self.inner.jacobian_sparsity()
-    }
-    fn hessian_sparsity(&self) -> Option<Sparsity> {
-        self.inner.hessian_sparsity()
-    }
-    fn scaling(&self) -> Option<crate::nlp::Scaling> {
-        self.inner.scaling()
-    }
-    fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, EvalError> {
-        self.inner.objective(x, new_x)
-    }
-    fn gradient(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.gradient(x, new_x, g)
-    }
-    fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.constraints(x, new_x, g)
-    }
-    fn jacobian_values(&mut self, x: &[f64], new_x: bool, v: &mut [f64]) -> Result<(), EvalError> {
-        self.inner.jacobian_values(x, new_x, v)
-    }
-    fn hessian_values(
-        &mut self,
-        x: &[f64],
-        new_x: bool,
-        s: f64,
-        l: &[f64],
-        v: &mut [f64],
-    ) -> Result<(), EvalError> {
-        self.inner.hessian_values(x, new_x, s, l, v)
     }
 }
 

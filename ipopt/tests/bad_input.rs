@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::forward_to_inner;
+
 use ipopt::test_problems::Hs071;
 use ipopt::{Nlp, ProblemError, SolveControl, SolveError, Solver, Sparsity, WarmStart};
 

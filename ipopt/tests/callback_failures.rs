@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::forward_to_inner;
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use ipopt::test_problems::Hs071;

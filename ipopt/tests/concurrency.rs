@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::forward_to_inner;
+
 use std::thread;
 
 use ipopt::test_problems::{Hs007, Hs071};

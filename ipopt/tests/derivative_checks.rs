@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::forward_to_inner;
+
 use ipopt::derivative_test::{self, Order};
 use ipopt::fd::{check_hessian, check_jacobian, FdOptions};
 use ipopt::test_problems::Hs071;

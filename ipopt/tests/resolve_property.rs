@@ -6,8 +6,12 @@
 //! every case is reproducible from the seed printed on failure, and the cases
 //! need no shrinking to read (a handful of steps each).
 
+mod common;
+
+use common::fingerprint;
+
 use ipopt::test_problems::{Hs007, Hs013, Hs021, Hs071, Rebound};
-use ipopt::{Nlp, OptionValue, Solution, SolveControl, SolveError, Solver, WarmStart};
+use ipopt::{Nlp, OptionValue, SolveControl, Solver, WarmStart};
 
 struct Rng(u64);
 
@@ -93,30 +97,6 @@ fn fresh(options: &[(String, OptionValue)]) -> Solver {
         s.set_option(name, value.clone()).unwrap();
     }
     s
-}
-
-fn fingerprint(r: &Result<Solution, SolveError>) -> String {
-    let (status, it, iterate) = match r {
-        Ok(s) => (
-            format!("Ok {}", s.status),
-            s.stats.iterations,
-            Some(&s.iterate),
-        ),
-        Err(SolveError::Failed(f)) => (
-            format!("Err {}", f.status),
-            f.stats.iterations,
-            f.last_iterate.as_ref(),
-        ),
-        Err(e) => (format!("Err {e}"), 0, None),
-    };
-    let bits = iterate.map(|i| {
-        [&i.x, &i.g, &i.lambda, &i.z_l, &i.z_u]
-            .iter()
-            .flat_map(|v| v.iter().map(|x| x.to_bits()))
-            .chain([i.objective.to_bits()])
-            .collect::<Vec<_>>()
-    });
-    format!("{status} after {it}: {bits:?}")
 }
 
 /// Counts of (re-optimised, fresh) solves, to show both paths were exercised.

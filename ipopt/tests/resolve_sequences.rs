@@ -2,6 +2,10 @@
 //! what a fresh solver gives for B, and says why it did not re-optimise. Before the
 //! re-solve rule six of these returned wrong answers as `Ok` and five crashed.
 
+mod common;
+
+use common::fingerprint;
+
 use ipopt::test_problems::{
     hessian_switch_sequences, same_structure_sequences, Hs007, Hs071, Rebound, Sequence,
 };
@@ -14,31 +18,6 @@ fn solver(options: &[(&str, &str)]) -> Solver {
         s.set_option(name, *value).unwrap();
     }
     s
-}
-
-/// Everything a solve returns that must not depend on the solver's history.
-fn fingerprint(r: &Result<Solution, SolveError>) -> String {
-    let (status, it, iterate) = match r {
-        Ok(s) => (
-            format!("Ok {}", s.status),
-            s.stats.iterations,
-            Some(&s.iterate),
-        ),
-        Err(SolveError::Failed(f)) => (
-            format!("Err {}", f.status),
-            f.stats.iterations,
-            f.last_iterate.as_ref(),
-        ),
-        Err(e) => (format!("Err {e}"), 0, None),
-    };
-    let bits = iterate.map(|i| {
-        [&i.x, &i.g, &i.lambda, &i.z_l, &i.z_u]
-            .iter()
-            .flat_map(|v| v.iter().map(|x| x.to_bits()))
-            .chain([i.objective.to_bits()])
-            .collect::<Vec<_>>()
-    });
-    format!("{status} after {it}: {bits:?}")
 }
 
 fn stats(r: &Result<Solution, SolveError>) -> &ipopt::SolveStats {

@@ -1,62 +1,33 @@
-//! Shared by the test binaries: forwarding `Nlp` methods of a wrapper
-//! problem to its `inner` problem, so each wrapper writes only what it changes.
+//! Shared by the test binaries: the crate's own `forward_to_inner!` for wrapper problems, so
+//! each wrapper writes only what it changes, and the fingerprint of a solve.
 
-/// `forward_to_inner!(inner: objective, gradient, ...)` inside an `impl Nlp`
-/// block defines each listed method as a call to `self.inner`.
-#[macro_export]
-macro_rules! forward_to_inner {
-    ($f:ident: $($method:ident),+ $(,)?) => { $( forward_to_inner!(@one $f $method); )+ };
-    (@one $f:ident num_variables) => {
-        fn num_variables(&self) -> usize { self.$f.num_variables() }
+use ipopt::{Solution, SolveError};
+
+#[allow(unused_imports)] // not every test binary wraps a problem
+pub use ipopt::forward_to_inner;
+
+/// Everything a solve returns that must not depend on the solver's history.
+#[allow(dead_code)] // not every test binary compares solves
+pub fn fingerprint(r: &Result<Solution, SolveError>) -> String {
+    let (status, it, iterate) = match r {
+        Ok(s) => (
+            format!("Ok {}", s.status),
+            s.stats.iterations,
+            Some(&s.iterate),
+        ),
+        Err(SolveError::Failed(f)) => (
+            format!("Err {}", f.status),
+            f.stats.iterations,
+            f.last_iterate.as_ref(),
+        ),
+        Err(e) => (format!("Err {e}"), 0, None),
     };
-    (@one $f:ident num_constraints) => {
-        fn num_constraints(&self) -> usize { self.$f.num_constraints() }
-    };
-    (@one $f:ident variable_bounds) => {
-        fn variable_bounds(&self, l: &mut [f64], u: &mut [f64]) { self.$f.variable_bounds(l, u) }
-    };
-    (@one $f:ident constraint_bounds) => {
-        fn constraint_bounds(&self, l: &mut [f64], u: &mut [f64]) { self.$f.constraint_bounds(l, u) }
-    };
-    (@one $f:ident initial_point) => {
-        fn initial_point(&self, x: &mut [f64]) { self.$f.initial_point(x) }
-    };
-    (@one $f:ident jacobian_sparsity) => {
-        fn jacobian_sparsity(&self) -> ipopt::Sparsity { self.$f.jacobian_sparsity() }
-    };
-    (@one $f:ident hessian_sparsity) => {
-        fn hessian_sparsity(&self) -> Option<ipopt::Sparsity> { self.$f.hessian_sparsity() }
-    };
-    (@one $f:ident objective) => {
-        fn objective(&mut self, x: &[f64], n: bool) -> Result<f64, ipopt::EvalError> {
-            self.$f.objective(x, n)
-        }
-    };
-    (@one $f:ident gradient) => {
-        fn gradient(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), ipopt::EvalError> {
-            self.$f.gradient(x, n, g)
-        }
-    };
-    (@one $f:ident constraints) => {
-        fn constraints(&mut self, x: &[f64], n: bool, g: &mut [f64]) -> Result<(), ipopt::EvalError> {
-            self.$f.constraints(x, n, g)
-        }
-    };
-    (@one $f:ident jacobian_values) => {
-        fn jacobian_values(&mut self, x: &[f64], n: bool, v: &mut [f64]) -> Result<(), ipopt::EvalError> {
-            self.$f.jacobian_values(x, n, v)
-        }
-    };
-    (@one $f:ident hessian_values) => {
-        fn hessian_values(
-            &mut self,
-            x: &[f64],
-            n: bool,
-            s: f64,
-            l: &[f64],
-            v: &mut [f64],
-        ) -> Result<(), ipopt::EvalError> {
-            self.$f.hessian_values(x, n, s, l, v)
-        }
-    };
+    let bits = iterate.map(|i| {
+        [&i.x, &i.g, &i.lambda, &i.z_l, &i.z_u]
+            .iter()
+            .flat_map(|v| v.iter().map(|x| x.to_bits()))
+            .chain([i.objective.to_bits()])
+            .collect::<Vec<_>>()
+    });
+    format!("{status} after {it}: {bits:?}")
 }

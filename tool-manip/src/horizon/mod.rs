@@ -34,65 +34,9 @@ mod tests;
 macro_rules! forward_horizon_nlp {
     ($ty:ty, $field:ident) => {
         impl ipopt::Nlp for $ty {
-            fn num_variables(&self) -> usize {
-                self.$field.num_variables()
-            }
-            fn num_constraints(&self) -> usize {
-                self.$field.num_constraints()
-            }
-            fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
-                self.$field.variable_bounds(lower, upper)
-            }
-            fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
-                self.$field.constraint_bounds(lower, upper)
-            }
-            fn initial_point(&self, x: &mut [f64]) {
-                self.$field.initial_point(x)
-            }
-            fn jacobian_sparsity(&self) -> ipopt::Sparsity {
-                self.$field.jacobian_sparsity()
-            }
-            fn hessian_sparsity(&self) -> Option<ipopt::Sparsity> {
-                self.$field.hessian_sparsity()
-            }
-            fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, ipopt::EvalError> {
-                self.$field.objective(x, new_x)
-            }
-            fn gradient(
-                &mut self,
-                x: &[f64],
-                new_x: bool,
-                grad: &mut [f64],
-            ) -> Result<(), ipopt::EvalError> {
-                self.$field.gradient(x, new_x, grad)
-            }
-            fn constraints(
-                &mut self,
-                x: &[f64],
-                new_x: bool,
-                g: &mut [f64],
-            ) -> Result<(), ipopt::EvalError> {
-                self.$field.constraints(x, new_x, g)
-            }
-            fn jacobian_values(
-                &mut self,
-                x: &[f64],
-                new_x: bool,
-                values: &mut [f64],
-            ) -> Result<(), ipopt::EvalError> {
-                self.$field.jacobian_values(x, new_x, values)
-            }
-            fn hessian_values(
-                &mut self,
-                x: &[f64],
-                new_x: bool,
-                obj_factor: f64,
-                lambda: &[f64],
-                values: &mut [f64],
-            ) -> Result<(), ipopt::EvalError> {
-                self.$field
-                    .hessian_values(x, new_x, obj_factor, lambda, values)
-            }
+            ipopt::forward_to_inner!($field: num_variables, num_constraints, variable_bounds,
+                constraint_bounds, initial_point, jacobian_sparsity, hessian_sparsity, scaling,
+                objective, gradient, constraints, jacobian_values, hessian_values);
         }
     };
 }
