@@ -103,9 +103,19 @@ struct Eval {
 impl KnotModel {
     /// Precomputes the constants of `p`. The sparsity drops E6's f_n entry iff s_x == 0 exactly.
     pub fn new(p: &ModelParams) -> Self {
+        Self::build(p, p.tool_grasp_m[0] != 0.0)
+    }
+
+    /// As [`Self::new`], but E6's f_n entry is always in the pattern: for a problem whose
+    /// s_x changes between solves (the MPC's contact offset along the tip face moves S
+    /// relative to B), so the sparsity stays the same whatever the offset.
+    pub fn with_full_pattern(p: &ModelParams) -> Self {
+        Self::build(p, true)
+    }
+
+    fn build(p: &ModelParams, keep_e6_fn: bool) -> Self {
         let [s_x, s_y] = p.tool_grasp_m;
         let [t_x, t_y] = p.tool_com_m;
-        let keep_e6_fn = s_x != 0.0;
         let jac_structure = JAC_FULL
             .iter()
             .enumerate()
