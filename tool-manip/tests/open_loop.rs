@@ -133,3 +133,25 @@ fn a_box_knocked_down_for_a_moment_has_not_fallen() {
     assert!(span <= 0.5, "down for {span} s");
     assert!(r.summary.success, "{:?}", r.summary);
 }
+
+/// The contact columns: undisturbed, B stays on the tip face (`O2/T0`) at its centre, and
+/// the summary reports the plant's parameters.
+#[test]
+fn undisturbed_b_stays_at_the_tip_centre_and_the_plant_is_reported() {
+    let r = run(&[]);
+    let lifting: Vec<_> = r.rows.iter().filter(|row| row.t_s > 20.0).collect();
+    assert!(!lifting.is_empty());
+    for row in &lifting {
+        assert!(
+            row.tool_contact.split('+').any(|c| c == "O2/T0"),
+            "t = {}: {}",
+            row.t_s,
+            row.tool_contact
+        );
+        assert!(row.b_tip_offset_m.abs() < 1e-3, "t = {}", row.t_s);
+    }
+    let s = Scenario::p0();
+    assert_eq!(r.summary.plant.tool_mu, s.tool.mu);
+    assert_eq!(r.summary.plant.object_mass_kg, s.object.mass_kg);
+    assert!(r.summary.plant.grip_force_n > 0.0);
+}

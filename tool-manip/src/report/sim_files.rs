@@ -19,7 +19,7 @@ theta_s_rad,theta_s_meas_rad,theta_g_rad,theta_g_ref_rad,f_a_normal_n,f_a_tangen
 f_b_normal_n,f_b_tangential_n,mode_b,grasp_moment_nm,grasp_slipping,pivot_x_m,slip_flag,failure,\
 ctrl_iterations,ctrl_status,ctrl_fallback,\
 gripper_x_m,gripper_y_m,tool_x_m,tool_y_m,theta_t_rad,pivot_y_m,f_a_x_n,f_a_y_n,f_b_x_n,f_b_y_n,\
-f_c_x_n,f_c_y_n,est_pivot_x_m,est_width_m,est_height_m";
+f_c_x_n,f_c_y_n,est_pivot_x_m,est_width_m,est_height_m,b_tip_offset_m,tool_contact";
 
 /// `timing.csv`: the wall time of each controller solve, the one output that depends on the
 /// machine (everything else is the same bytes for the same inputs and seed).
@@ -70,10 +70,12 @@ pub fn sim_csv(rows: &[TrialRow]) -> String {
             r.est_pivot_x_m,
             r.est_size_m[0],
             r.est_size_m[1],
+            r.b_tip_offset_m,
         ];
         for v in extra {
             let _ = write!(out, ",{v:.9e}");
         }
+        let _ = write!(out, ",{}", r.tool_contact);
         out.push('\n');
     }
     out

@@ -3,6 +3,7 @@
 
 use ipopt::StopToken;
 use serde::Serialize;
+use std::fmt::Write as _;
 
 use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator, ToolKinematics};
 use crate::mechanics::{TH_G, TH_O};
@@ -178,6 +179,23 @@ pub struct TrialRow {
     /// The estimator's p̂_A,x and r̂_O = (ŵ, ĥ) (NaN before its first estimate).
     pub est_pivot_x_m: f64,
     pub est_size_m: [f64; 2],
+    /// The tool–object contacts carrying force, by feature: `O2/T0` = object vertex 2 (B)
+    /// on tool edge 0 (the tip face, the model's contact), `T0/O1` = tool vertex 0 on object
+    /// edge 1 (the right face: the tip has slid off B), several joined by `+`, empty if none.
+    pub tool_contact: String,
+    /// B's position along the tip face from its centre, along x_T (m): the offset the
+    /// estimator assumes is zero (computed from the poses, whatever the contact).
+    pub b_tip_offset_m: f64,
+}
+
+/// The randomised plant of a trial: what the controller does not know.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlantParameters {
+    pub floor_mu: f64,
+    pub tool_mu: f64,
+    pub object_mass_kg: f64,
+    pub tool_mass_kg: f64,
+    pub grip_force_n: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -199,6 +217,8 @@ pub struct TrialSummary {
     pub plant_steps: usize,
     pub plant_solver_reduced_accuracy_steps: usize,
     pub simulated_s: f64,
+    /// The plant's (possibly randomised) parameters.
+    pub plant: PlantParameters,
 }
 
 #[derive(Clone, Debug)]
@@ -430,6 +450,7 @@ pub fn run_trial<'a>(
             .cloned();
         let mut r = row(
             &report,
+            &c.plant_scenario,
             &reference,
             estimate.as_ref(),
             perception.last_tactile,
@@ -443,7 +464,14 @@ pub fn run_trial<'a>(
         }
     }
     let last = last_report.ok_or_else(|| setup("the trial has no steps"))?;
-    let summary = summarise(&last, &monitor, &perception, goal, rows.len(), reduced);
+    let mut summary = summarise(&last, &monitor, &perception, goal, rows.len(), reduced);
+    summary.plant = PlantParameters {
+        floor_mu: c.plant_scenario.floor.mu,
+        tool_mu: c.plant_scenario.tool.mu,
+        object_mass_kg: c.plant_scenario.object.mass_kg,
+        tool_mass_kg: c.plant_scenario.tool.mass_kg,
+        grip_force_n: c.plant.grip_force_n,
+    };
     Ok(TrialResult { rows, summary })
 }
 
@@ -494,6 +522,7 @@ fn record_solve(row: &mut TrialRow, solve: Option<SolveRecord>) {
 
 fn row(
     report: &StepReport,
+    plant_scenario: &Scenario,
     reference: &Reference,
     estimate: Option<&Estimate>,
     tactile: Option<TactileSample>,
@@ -541,7 +570,41 @@ fn row(
         ),
         est_pivot_x_m: estimate.map_or(f64::NAN, |e| e.pivot_m[0]),
         est_size_m: estimate.map_or([f64::NAN; 2], |e| e.size_m),
+        tool_contact: tool_contact_features(report),
+        b_tip_offset_m: b_tip_offset_m(report, plant_scenario),
     }
+}
+
+/// The force-carrying tool–object contacts as `O2/T0`-style features (see [`TrialRow`]).
+fn tool_contact_features(report: &StepReport) -> String {
+    let mut out = String::new();
+    for c in report.contacts.iter().filter(|c| c.normal_force_n > 0.0) {
+        if let ContactPair::ToolObject {
+            vertex_body,
+            vertex,
+            edge,
+        } = c.pair
+        {
+            let (v, e) = match vertex_body {
+                Body::Tool => ('T', 'O'),
+                Body::Object => ('O', 'T'),
+            };
+            if !out.is_empty() {
+                out.push('+');
+            }
+            let _ = write!(out, "{v}{vertex}/{e}{edge}");
+        }
+    }
+    out
+}
+
+/// x_T of B in the tip frame Σ_T (origin at the tip centre).
+fn b_tip_offset_m(report: &StepReport, plant_scenario: &Scenario) -> f64 {
+    let o = &plant_scenario.object;
+    let [x_a, y_a, theta_o] = [report.q[OBJECT], report.q[OBJECT + 1], report.q[OBJECT + 2]];
+    let b = rotate(theta_o, [o.width_m, o.height_m]);
+    let [x_c, y_c, theta_t] = [report.q[TOOL], report.q[TOOL + 1], report.q[TOOL + 2]];
+    rotate(-theta_t, [x_a + b[0] - x_c, y_a + b[1] - y_c])[0]
 }
 
 /// Σ_W force on the object over the contacts matching `pick`: a contact reports the force on
@@ -595,5 +658,12 @@ fn summarise(
         plant_steps: steps,
         plant_solver_reduced_accuracy_steps: reduced,
         simulated_s: last.time_s,
+        plant: PlantParameters {
+            floor_mu: f64::NAN,
+            tool_mu: f64::NAN,
+            object_mass_kg: f64::NAN,
+            tool_mass_kg: f64::NAN,
+            grip_force_n: f64::NAN,
+        },
     }
 }
