@@ -200,24 +200,24 @@ pub struct SimulateArgs {
 }
 
 /// Controllers available to `simulate`.
-// The variant names are the CLI's values (open-loop, closed-loop, robust-closed-loop).
+// The variant names are the CLI's values (open-loop, paper, closed-loop).
 #[allow(clippy::enum_variant_names)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Controller {
     /// Replay the offline plan through the stiffness controller (the paper's open loop).
     OpenLoop,
-    /// Tactile estimator + MPC (9) at N = 160, re-planning every 0.5 s (the paper's closed loop).
+    /// The paper's closed loop, unchanged: tactile estimator + MPC (9) at N = 160,
+    /// re-planning every 0.5 s.
+    Paper,
+    /// This project's closed loop (the default): the paper's, with the MPC's grasp moment
+    /// bounded by ½ m_max (0.0445 N·m for P0; the offline plan unchanged). docs/table2.md
+    /// has what it wins and loses; the --mpc-* and --transient-* flags change it further.
     ClosedLoop,
-    /// Not in the paper: the closed loop with the MPC's grasp moment bounded by ½ m_max
-    /// (0.0445 N·m for P0; the offline plan unchanged). It helps against Disturbance 2 at
-    /// 40 s and hurts at 150 s (docs/table2.md has the measurements); the --mpc-* and
-    /// --transient-* flags change it further.
-    RobustClosedLoop,
 }
 
 /// Closed-loop robustifications (MODEL.md §4 items 4 and 10), not in the paper. With
 /// `simulate` they change the closed-loop controller chosen by --controller; with
-/// `experiment table2` they change the robust-closed-loop column only.
+/// `experiment table2` they change the closed-loop column only (never the paper's).
 #[derive(Debug, Args, Default)]
 pub struct RobustArgs {
     /// MPC re-planning rate in Hz (paper: 2). The knot spacing and the rate bounds per knot
@@ -329,8 +329,8 @@ pub struct Table2Args {
     /// Worker threads (the plant runs in parallel; Ipopt solves are serialised).
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub workers: usize,
-    /// Controllers (columns), comma-separated: open-loop, closed-loop, robust-closed-loop
-    /// (default: the paper's open-loop,closed-loop).
+    /// Controllers (columns), comma-separated: open-loop, paper, closed-loop (default: all
+    /// three).
     #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
     pub controllers: Vec<Controller>,
     /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150, nominal (the

@@ -19,8 +19,8 @@ fn table2_with_two_trials_writes_json_and_markdown() {
     let results = json["results"].as_array().unwrap();
     assert_eq!(
         results.len(),
-        12,
-        "5 disturbances and the nominal row × open/closed loop"
+        18,
+        "5 disturbances and the nominal row × open loop, paper, closed loop"
     );
     for r in results {
         assert_eq!(r["trials"], 2);
@@ -45,12 +45,12 @@ fn table2_with_two_trials_writes_json_and_markdown() {
         5,
         "{md}"
     );
-    // The nominal row: the randomised plant alone, which both loops must win.
+    // The nominal row: the randomised plant alone, which every controller must win.
     let nominal = md
         .lines()
         .find(|l| l.starts_with("| No disturbance"))
         .expect("the nominal row");
-    assert_eq!(nominal.matches("2/2").count(), 2, "{nominal}");
+    assert_eq!(nominal.matches("2/2").count(), 3, "{nominal}");
     assert!(stdout(&out).contains("closed loop"));
 }
 
@@ -99,37 +99,35 @@ fn table2_robustification_flags_are_checked_before_running() {
     for (args, needle) in [
         (vec!["--cells", "d3-7"], "--cells"),
         (vec!["--controllers", "closed-loop,closed-loop"], "twice"),
-        // The flags change the robust column only: without it they are refused.
-        (vec!["--mpc-moment-max-nm", "0.02"], "robust-closed-loop"),
+        // The flags change the closed-loop column only: without it they are refused.
         (
             vec![
                 "--controllers",
-                "robust-closed-loop",
+                "open-loop,paper",
                 "--mpc-moment-max-nm",
-                "-1",
+                "0.02",
             ],
+            "closed-loop",
+        ),
+        (
+            vec!["--controllers", "closed-loop", "--mpc-moment-max-nm", "-1"],
             "--mpc-moment-max-nm",
         ),
         (
             vec![
                 "--controllers",
-                "robust-closed-loop",
+                "closed-loop",
                 "--mpc-friction-margin",
                 "0.5",
             ],
             "friction_margin",
         ),
         (
-            vec!["--controllers", "robust-closed-loop", "--mpc-rate-hz", "0"],
+            vec!["--controllers", "closed-loop", "--mpc-rate-hz", "0"],
             "--mpc-rate-hz",
         ),
         (
-            vec![
-                "--controllers",
-                "robust-closed-loop",
-                "--transient-press-mm",
-                "50",
-            ],
+            vec!["--controllers", "closed-loop", "--transient-press-mm", "50"],
             "--transient-press-mm",
         ),
         (vec!["--mpc-deadline-ms", "0"], "--mpc-deadline-ms"),
@@ -143,7 +141,7 @@ fn table2_robustification_flags_are_checked_before_running() {
 }
 
 #[test]
-fn table2_runs_a_chosen_row_with_the_robust_column() {
+fn table2_runs_a_chosen_row_with_the_paper_and_closed_loop_columns() {
     let scratch = Scratch::new("table2-robust");
     let out = run_in(
         scratch.path(),
@@ -155,7 +153,7 @@ fn table2_runs_a_chosen_row_with_the_robust_column() {
             "--cells",
             "d1-10",
             "--controllers",
-            "closed-loop,robust-closed-loop",
+            "paper,closed-loop",
             "--out",
             "t2",
         ],
@@ -166,15 +164,12 @@ fn table2_runs_a_chosen_row_with_the_robust_column() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("table2.json")).unwrap()).unwrap();
     let results = json["results"].as_array().unwrap();
     assert_eq!(results.len(), 2, "one row × two columns");
-    assert_eq!(results[0]["controller"], "closed-loop");
-    assert_eq!(results[1]["controller"], "robust-closed-loop");
+    assert_eq!(results[0]["controller"], "paper");
+    assert_eq!(results[1]["controller"], "closed-loop");
     assert!(json["closed_loop_options"][1]
         .as_str()
         .unwrap()
         .contains("MPC"));
     let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
-    assert!(
-        md.contains("| disturbance | closed loop | robust closed loop |"),
-        "{md}"
-    );
+    assert!(md.contains("| disturbance | paper | closed loop |"), "{md}");
 }

@@ -96,7 +96,7 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
         (
             vec![
                 "--controller",
-                "robust-closed-loop",
+                "closed-loop",
                 "--transient-gate-deg",
                 "1",
                 "--transient-slow-scale",

@@ -11,8 +11,8 @@ use crate::error::CliError;
 pub fn kind(c: Controller) -> ControllerKind {
     match c {
         Controller::OpenLoop => ControllerKind::OpenLoop,
+        Controller::Paper => ControllerKind::Paper,
         Controller::ClosedLoop => ControllerKind::ClosedLoop,
-        Controller::RobustClosedLoop => ControllerKind::RobustClosedLoop,
     }
 }
 

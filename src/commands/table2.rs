@@ -253,26 +253,31 @@ pub fn write_merged_journal<R: serde::Serialize>(
     Ok(())
 }
 
-/// The columns of `--controllers`; the robustification flags change the robust column only.
+/// The columns of `--controllers`; the robustification flags change the closed-loop column
+/// only.
 fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliError> {
     let kinds: Vec<ControllerKind> = if args.controllers.is_empty() {
-        vec![ControllerKind::OpenLoop, ControllerKind::ClosedLoop]
+        vec![
+            ControllerKind::OpenLoop,
+            ControllerKind::Paper,
+            ControllerKind::ClosedLoop,
+        ]
     } else {
         args.controllers
             .iter()
             .map(|&c| super::robust::kind(c))
             .collect()
     };
-    let robust = kinds.contains(&ControllerKind::RobustClosedLoop);
+    let robust = kinds.contains(&ControllerKind::ClosedLoop);
     if super::robust::any(&args.robust) && !robust {
         return Err(CliError::InvalidInput(
-            "the --mpc-* and --transient-* flags change the robust-closed-loop column: add it to --controllers".into(),
+            "the --mpc-* and --transient-* flags change the closed-loop column: add it to --controllers".into(),
         ));
     }
     let mut out = Vec::new();
     for kind in kinds {
         let mut c = Table2Controller::of(kind);
-        if kind == ControllerKind::RobustClosedLoop {
+        if kind == ControllerKind::ClosedLoop {
             c.closed_loop = c
                 .closed_loop
                 .map(|o| super::robust::apply(o, &args.robust))

@@ -4,7 +4,7 @@
 //! max), budget-stopped steps, fallbacks, and the trials' outcomes.
 //!
 //! `cargo bench -p tool-manip --bench closed_loop [-- TRIALS [CONTROLLER]]` (default 3 trials
-//! per cell, seeds 0.., controller `closed-loop`; `robust-closed-loop` also works). Steps after
+//! per cell, seeds 0.., controller `closed-loop`; `paper` also works). Steps after
 //! a trial's failure are left out. `CLOSED_LOOP_BENCH_VERBOSE=1` lists every step over 15
 //! iterations.
 
@@ -85,7 +85,7 @@ fn main() {
         .collect();
     let trials: u64 = args.first().and_then(|a| a.parse().ok()).unwrap_or(3);
     let kind = match args.get(1).map(String::as_str) {
-        Some("robust-closed-loop") => ControllerKind::RobustClosedLoop,
+        Some("paper") => ControllerKind::Paper,
         _ => ControllerKind::ClosedLoop,
     };
     let verbose = std::env::var_os("CLOSED_LOOP_BENCH_VERBOSE").is_some();

@@ -28,7 +28,7 @@
 //! // Table II's trial with seed 0: plant parameters randomised ±10 %, seeded sensor noise.
 //! let mut c = trial_config(&s, 0, &["slip:10deg".to_string()]).unwrap();
 //! c.duration_s = Some(30.0); // the first 30 s of the 200 s plan, to keep the example short
-//! let trial = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
+//! let trial = run_controller(&s, &p, &c, ControllerKind::Paper).unwrap();
 //! let summary = &trial.summary;
 //! assert!(summary.failure.is_none(), "{summary:?}");
 //! println!(

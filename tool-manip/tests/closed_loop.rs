@@ -19,7 +19,7 @@ fn run(disturbances: &[&str], faults: Option<tool_manip::sensors::FaultConfig>) 
         c.tactile_faults = f;
     }
     let t0 = std::time::Instant::now();
-    let r = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
+    let r = run_controller(&s, &p, &c, ControllerKind::Paper).unwrap();
     let solves: Vec<f64> = r
         .rows
         .iter()

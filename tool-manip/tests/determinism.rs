@@ -36,7 +36,7 @@ fn a_disturbed_closed_loop_trial_repeats_bit_for_bit() {
     let p = plan(&s, &PlannerOptions::default()).unwrap();
     let mut c = d2_knock_trial(&s, 3, 40.0, -1.20).unwrap();
     c.duration_s = Some(45.0);
-    let run = || run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
+    let run = || run_controller(&s, &p, &c, ControllerKind::Paper).unwrap();
     let (a, b) = (run(), run());
     assert_eq!(a.rows.len(), b.rows.len());
     let solves = a

@@ -180,11 +180,14 @@ fn defaults_are_the_papers_closed_loop() {
     assert_eq!(o.mpc.moment_max_nm, None);
     assert!(o.transient_gate.is_none());
     assert_eq!(
-        ControllerKind::ClosedLoop.closed_loop_options(),
+        ControllerKind::Paper.closed_loop_options(),
         Some(ClosedLoopOptions::default())
     );
-    assert!(ClosedLoopOptions::robust().validate().is_ok());
-    assert_ne!(ClosedLoopOptions::robust(), ClosedLoopOptions::default());
+    assert!(ClosedLoopOptions::recommended().validate().is_ok());
+    assert_ne!(
+        ClosedLoopOptions::recommended(),
+        ClosedLoopOptions::default()
+    );
 }
 
 /// Table II's Disturbance 2 at 40 s (the calibrated −1.20 N knock), trial seed 2 (μ_B
@@ -201,11 +204,11 @@ fn robust_variant_survives_a_d2_knock_that_the_paper_closed_loop_loses() {
         (randomized(&s, 2).scenario.tool.mu - 0.367).abs() < 1e-3,
         "the trial's μ_B"
     );
-    let paper = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
+    let paper = run_controller(&s, &p, &c, ControllerKind::Paper).unwrap();
     assert!(!paper.summary.success, "{:?}", paper.summary);
     let failed_at = paper.summary.failure_time_s.unwrap();
     assert!((40.0..45.0).contains(&failed_at), "{:?}", paper.summary);
-    let robust = run_controller(&s, &p, &c, ControllerKind::RobustClosedLoop).unwrap();
+    let robust = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
     assert!(robust.summary.success, "{:?}", robust.summary);
     // It is the knock that it survives: the in-grasp rotation stays small.
     let max_theta_s = robust

@@ -10,7 +10,8 @@ pub const SLIP_RECENT_SAMPLES: usize = 5;
 
 /// The estimate after the latest accepted sample. Standard deviations are from the
 /// Gauss-Newton covariance (JᵀΣ⁻¹J)⁻¹ with the configured noise, conditional on the gauge
-/// θ_O,0 = 0 and the known floor height; `f64::INFINITY` if that matrix is singular.
+/// θ_O,0 = 0 and the known floor height, scaled by [`Estimate::std_inflation`] when the
+/// recent residuals say the model does not fit; `f64::INFINITY` if that matrix is singular.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Estimate {
     /// Time of the latest accepted sample.
@@ -43,6 +44,11 @@ pub struct Estimate {
     /// `residual_sigma > slip_threshold_sigma` once [`SLIP_RECENT_SAMPLES`] samples are in:
     /// A or B has slipped and the estimate is no longer valid (MODEL.md \[R13\]). Not latched.
     pub slip_detected: bool,
+    /// The factor (≥ 1) on every standard deviation: `residual_sigma` when the latest
+    /// residuals are larger than the noise explains (a contact slid, the model is in doubt),
+    /// else 1. The covariance alone assumes the model is right and would claim ±0.1° while
+    /// the tip has slid centimetres along the box.
+    pub std_inflation: f64,
 }
 
 /// Everything [`Estimate::from_fit`] needs besides the fit itself.
@@ -71,14 +77,20 @@ impl Estimate {
             None => (Shared::repeat(f64::INFINITY), f64::INFINITY),
         };
         let (rms_residual_m, residual_sigma) = recent_residuals(problem, angles_rad, shared);
+        let inflation = if residual_sigma.is_finite() {
+            residual_sigma.max(1.0)
+        } else {
+            f64::INFINITY
+        };
         Self {
             time_s: problem.samples[last].time_s,
             theta_o_rad: angles_rad[last],
-            theta_o_std_rad: theta_std,
+            theta_o_std_rad: inflation * theta_std,
             size_m: [shared[0], shared[1]],
-            size_std_m: [shared_std[0], shared_std[1]],
+            size_std_m: [inflation * shared_std[0], inflation * shared_std[1]],
             pivot_m: [shared[2], problem.floor_height_m],
-            pivot_x_std_m: shared_std[2],
+            pivot_x_std_m: inflation * shared_std[2],
+            std_inflation: inflation,
             rms_residual_m,
             residual_sigma,
             samples: book.samples,

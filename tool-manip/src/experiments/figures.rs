@@ -107,7 +107,7 @@ fn conditions(d2_knock_n: [f64; 2]) -> [Condition; 3] {
             disturbances: vec![at_40.clone()],
         },
         Condition {
-            kind: ControllerKind::ClosedLoop,
+            kind: ControllerKind::Paper,
             disturbances: vec![at_40, at_150],
         },
     ]

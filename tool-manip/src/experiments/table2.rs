@@ -59,7 +59,15 @@ pub struct TrialOutcome {
     /// NaN when the trial failed to run (JSON: `null`).
     #[serde(deserialize_with = "null_as_nan")]
     pub final_theta_o_deg: f64,
+    /// Share of the estimator's updates (before any failure) whose 95 % band holds the true
+    /// θ_O (NaN without updates or when the trial failed to run; JSON: `null`).
+    #[serde(default = "nan", deserialize_with = "null_as_nan")]
+    pub estimator_band_coverage: f64,
     pub error: Option<String>,
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -171,7 +179,7 @@ pub struct Table2Config {
     pub base_seed: u64,
     pub d2_knock_n: [f64; 2],
     pub workers: usize,
-    /// The columns, in order (default: open loop, closed loop).
+    /// The columns, in order (the CLI default: open loop, paper, closed loop).
     pub controllers: Vec<Table2Controller>,
     /// Indices into [`cells`] of the rows to run (default: all six).
     pub cells: Vec<usize>,
@@ -242,7 +250,7 @@ impl Table2Controller {
     pub fn paper() -> Vec<Self> {
         vec![
             Self::of(ControllerKind::OpenLoop),
-            Self::of(ControllerKind::ClosedLoop),
+            Self::of(ControllerKind::Paper),
         ]
     }
 }
@@ -266,6 +274,7 @@ fn trial(
             failure: s.failure,
             failure_time_s: s.failure_time_s,
             final_theta_o_deg: s.final_theta_o_rad.to_degrees(),
+            estimator_band_coverage: s.estimator_band_coverage,
             error: None,
         },
         Err(e) => TrialOutcome {
@@ -274,6 +283,7 @@ fn trial(
             failure: None,
             failure_time_s: None,
             final_theta_o_deg: f64::NAN,
+            estimator_band_coverage: f64::NAN,
             error: Some(e.to_string()),
         },
     };
@@ -481,6 +491,44 @@ pub fn table2_markdown(t: &Table2) -> String {
         if let Some(o) = options {
             out.push_str(&format!("\n{name}: {o}.\n"));
         }
+    }
+    out.push_str(&coverage_markdown(t));
+    out
+}
+
+/// The estimator's honesty per cell: the mean over trials of the share of updates whose
+/// 95 % band θ̂_O ± 1.96σ holds the true θ_O (about 0.95 when σ is honest), and the
+/// smallest trial's share.
+fn coverage_markdown(t: &Table2) -> String {
+    let columns = t.controllers.len().max(1);
+    let mut out = String::from(
+        "\nEstimator 95 % band coverage, mean (lowest trial) over each cell's trials:\n\n| disturbance |",
+    );
+    for name in &t.controllers {
+        out.push_str(&format!(" {} |", name.replace('-', " ")));
+    }
+    out.push_str("\n|---|");
+    out.push_str(&"---|".repeat(t.controllers.len()));
+    out.push('\n');
+    for row in t.results.chunks(columns) {
+        let label = format!("{}: {}", row[0].cell.group, row[0].cell.label);
+        out.push_str(&format!("| {label} |"));
+        for r in row {
+            let v: Vec<f64> = r
+                .outcomes
+                .iter()
+                .map(|o| o.estimator_band_coverage)
+                .filter(|c| c.is_finite())
+                .collect();
+            if v.is_empty() {
+                out.push_str(" – |");
+                continue;
+            }
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            let low = v.iter().copied().fold(f64::INFINITY, f64::min);
+            out.push_str(&format!(" {mean:.2} ({low:.2}) |"));
+        }
+        out.push('\n');
     }
     out
 }

@@ -13,18 +13,20 @@ use crate::simulation::{
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum ControllerKind {
+    /// The offline plan replayed (the paper's open loop).
     OpenLoop,
+    /// The paper's closed loop, unchanged ([`ClosedLoopOptions::paper`]).
+    Paper,
+    /// This project's closed loop ([`ClosedLoopOptions::recommended`]): the default.
     ClosedLoop,
-    /// The closed loop with the robustifications of [`ClosedLoopOptions::robust`].
-    RobustClosedLoop,
 }
 
 impl ControllerKind {
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::OpenLoop => "open-loop",
+            ControllerKind::Paper => "paper",
             ControllerKind::ClosedLoop => "closed-loop",
-            ControllerKind::RobustClosedLoop => "robust-closed-loop",
         }
     }
 
@@ -32,8 +34,8 @@ impl ControllerKind {
     pub fn closed_loop_options(self) -> Option<ClosedLoopOptions> {
         match self {
             ControllerKind::OpenLoop => None,
-            ControllerKind::ClosedLoop => Some(ClosedLoopOptions::default()),
-            ControllerKind::RobustClosedLoop => Some(ClosedLoopOptions::robust()),
+            ControllerKind::Paper => Some(ClosedLoopOptions::paper()),
+            ControllerKind::ClosedLoop => Some(ClosedLoopOptions::recommended()),
         }
     }
 }

@@ -158,17 +158,22 @@ impl Default for ClosedLoopOptions {
 }
 
 impl ClosedLoopOptions {
-    /// The robust variant (`--controller robust-closed-loop`): the MPC may use a bounded
-    /// grasp moment |m_G| ≤ ½ m_max (MODEL.md §2.13's suggested margin; m_max = 2 μ_C F_N r̄
-    /// of the nominal grasp, 0.089 N·m for P0), everything else as the paper. The offline
-    /// plan is unchanged. Chosen from the Disturbance 2 screen in docs/table2.md, which also
-    /// says where it hurts.
-    pub fn robust() -> Self {
+    /// The paper's closed loop, unchanged (`--controller paper`): the same as `default()`.
+    pub fn paper() -> Self {
+        Self::default()
+    }
+
+    /// This project's closed loop (`--controller closed-loop`, the CLI's default closed
+    /// loop): the MPC may use a bounded grasp moment |m_G| ≤ ½ m_max (MODEL.md §2.13's
+    /// suggested margin; m_max = 2 μ_C F_N r̄ of the nominal grasp, 0.089 N·m for P0),
+    /// everything else as the paper. The offline plan is unchanged. Chosen from the
+    /// Disturbance 2 screen in docs/table2.md, which also says where it hurts.
+    pub fn recommended() -> Self {
         let grasp = crate::plant::PlantConfig::default();
         let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
         Self {
             mpc: MpcOptions {
-                moment_max_nm: Some(ROBUST_MOMENT_FRACTION * m_max),
+                moment_max_nm: Some(RECOMMENDED_MOMENT_FRACTION * m_max),
                 ..MpcOptions::default()
             },
             ..Self::default()
@@ -249,8 +254,8 @@ impl ClosedLoopOptions {
     }
 }
 
-/// The robust variant's MPC grasp-moment bound as a fraction of the nominal m_max.
-pub const ROBUST_MOMENT_FRACTION: f64 = 0.5;
+/// The recommended closed loop's MPC grasp-moment bound as a fraction of the nominal m_max.
+pub const RECOMMENDED_MOMENT_FRACTION: f64 = 0.5;
 
 /// The least wall-clock budget of the first, cold MPC solve (when a deadline is set).
 pub const FIRST_SOLVE_BUDGET: std::time::Duration = std::time::Duration::from_millis(400);
