@@ -213,6 +213,10 @@ pub enum Controller {
     /// bounded by ½ m_max (0.0445 N·m for P0; the offline plan unchanged). docs/table2.md
     /// has what it wins and loses; the --mpc-* and --transient-* flags change it further.
     ClosedLoop,
+    /// A diagnostic, not a controller: `closed-loop` fed the plant's true state (no sensor
+    /// noise, no estimator), re-planning the moment that state moves. Whether a trial is
+    /// recoverable at all with this MPC.
+    Oracle,
 }
 
 /// Closed-loop robustifications (MODEL.md §4 items 4 and 10), not in the paper. With

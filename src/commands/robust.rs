@@ -13,6 +13,7 @@ pub fn kind(c: Controller) -> ControllerKind {
         Controller::OpenLoop => ControllerKind::OpenLoop,
         Controller::Paper => ControllerKind::Paper,
         Controller::ClosedLoop => ControllerKind::ClosedLoop,
+        Controller::Oracle => ControllerKind::Oracle,
     }
 }
 

@@ -222,3 +222,35 @@ fn robust_variant_survives_a_d2_knock_that_the_paper_closed_loop_loses() {
         max_theta_s.to_degrees()
     );
 }
+
+/// The oracle (the closed loop fed the plant's true state, re-planning whenever it moves)
+/// on Table II's Disturbance 2 at 40 s, seed 3: the knock slips the grasp by about 6°, as
+/// in the trials the paper's loop loses, and the oracle still reaches the goal, so that
+/// trial is recoverable in principle. Its rows re-plan more often than every 0.5 s.
+#[test]
+fn oracle_recovers_a_d2_knock_that_slips_the_grasp() {
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let c = tool_manip::experiments::d2_knock_trial(&s, 3, 40.0, -1.20).unwrap();
+    assert!(!c.oracle, "only the oracle's own runs see the truth");
+    let oracle = run_controller(&s, &p, &c, ControllerKind::Oracle).unwrap();
+    assert!(oracle.summary.success, "{:?}", oracle.summary);
+    let max_theta_s = oracle
+        .rows
+        .iter()
+        .map(|r| r.theta_s_rad.abs())
+        .fold(0.0, f64::max);
+    assert!(
+        max_theta_s > 4f64.to_radians(),
+        "{}",
+        max_theta_s.to_degrees()
+    );
+    let solves = |from: f64, to: f64| {
+        oracle
+            .rows
+            .iter()
+            .filter(|r| r.t_s > from && r.t_s <= to && r.ctrl_iterations.is_some())
+            .count()
+    };
+    assert!(solves(40.0, 41.0) > 2, "re-plans during the knock");
+}

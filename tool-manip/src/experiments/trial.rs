@@ -19,6 +19,9 @@ pub enum ControllerKind {
     Paper,
     /// This project's closed loop ([`ClosedLoopOptions::recommended`]): the default.
     ClosedLoop,
+    /// A diagnostic, not a controller: the closed loop fed the plant's true state, re-planning
+    /// on every change ([`ClosedLoopOptions::oracle`]). Whether a trial is recoverable at all.
+    Oracle,
 }
 
 impl ControllerKind {
@@ -27,6 +30,7 @@ impl ControllerKind {
             ControllerKind::OpenLoop => "open-loop",
             ControllerKind::Paper => "paper",
             ControllerKind::ClosedLoop => "closed-loop",
+            ControllerKind::Oracle => "oracle",
         }
     }
 
@@ -36,6 +40,10 @@ impl ControllerKind {
             ControllerKind::OpenLoop => None,
             ControllerKind::Paper => Some(ClosedLoopOptions::paper()),
             ControllerKind::ClosedLoop => Some(ClosedLoopOptions::recommended()),
+            ControllerKind::Oracle => Some(ClosedLoopOptions {
+                oracle: true,
+                ..ClosedLoopOptions::recommended()
+            }),
         }
     }
 }
@@ -91,6 +99,7 @@ pub fn run_closed_loop(
     check_closed_loop(options)?;
     let mut c = c.clone();
     c.estimator_period_s = options.estimator_period_s;
+    c.oracle = options.oracle;
     run_trial(nominal, plan, &c, |s, reference, start| {
         ClosedLoopController::with_options(s, reference, start, options.clone())
             .map(|c| Box::new(c) as Box<dyn crate::simulation::Controller>)

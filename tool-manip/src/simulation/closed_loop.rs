@@ -145,7 +145,18 @@ pub struct ClosedLoopOptions {
     /// Period of the tactile estimator in the trial (s); the paper's (and the default) is
     /// the 2 Hz MPC rate. A faster MPC wants estimates as often as it re-plans.
     pub estimator_period_s: f64,
+    /// The oracle diagnostic (never a real controller): the MPC is fed the plant's true
+    /// state ([`super::Sensed::truth`], the trial must set `TrialConfig::oracle`) instead
+    /// of the estimate and the sensors, and re-plans at once (at the next plant step)
+    /// whenever that state has moved since the last solve ([`ORACLE_REPLAN_RAD`]), besides
+    /// its period. What better sensing and a faster reaction could buy this MPC at most.
+    /// (Interpolating the first interval as well was tried: with re-plans every 0.25 s it
+    /// lets the feed-forward force run the box ahead of the plan and lose it.)
+    pub oracle: bool,
 }
+
+/// The oracle re-plans once θ_O or θ_S has moved this much since its last solve.
+pub const ORACLE_REPLAN_RAD: f64 = 0.1 * std::f64::consts::PI / 180.0;
 
 impl Default for ClosedLoopOptions {
     fn default() -> Self {
@@ -153,6 +164,7 @@ impl Default for ClosedLoopOptions {
             mpc: MpcOptions::default(),
             transient_gate: None,
             estimator_period_s: ESTIMATOR_PERIOD_S,
+            oracle: false,
         }
     }
 }
@@ -218,6 +230,9 @@ impl ClosedLoopOptions {
             if g.press_m > 0.0 {
                 parts.push(format!("press {} mm while gated", g.press_m * 1e3));
             }
+        }
+        if self.oracle {
+            parts.push("oracle: the true state, re-planned on every change".to_owned());
         }
         parts.push(format!(
             "estimator every {:.2} s; solve budget {} iterations ({} cold){}",
@@ -288,6 +303,9 @@ pub struct ClosedLoopController {
     tactile: VecDeque<(f64, f64)>,
     held: Option<GripperCommand>,
     last: Option<SolveRecord>,
+    /// The true state at the oracle's last solve.
+    oracle: Option<MpcMeasurement>,
+    oracle_enabled: bool,
 }
 
 impl ClosedLoopController {
@@ -343,6 +361,8 @@ impl ClosedLoopController {
             tactile: VecDeque::new(),
             held: None,
             last: None,
+            oracle: None,
+            oracle_enabled: options.oracle,
         })
     }
 
@@ -469,6 +489,17 @@ impl ClosedLoopController {
     }
 
     fn measurement(&mut self, sensed: &Sensed<'_>) -> Option<MpcMeasurement> {
+        if self.oracle_enabled {
+            let t = sensed.truth?;
+            return Some(MpcMeasurement::from_sensors(
+                t.theta_o_rad,
+                t.theta_g_rad,
+                t.theta_s_rad,
+                self.tool_gamma_rad,
+                t.size_m,
+                t.pivot_m,
+            ));
+        }
         let estimate = sensed.estimate?;
         let encoder = sensed.encoder?;
         Some(MpcMeasurement::from_sensors(
@@ -493,10 +524,22 @@ fn status_text(status: &MpcStatus) -> String {
     }
 }
 
+impl ClosedLoopController {
+    /// Whether the true state has moved since the oracle's last solve.
+    fn oracle_moved(&self, sensed: &Sensed<'_>) -> bool {
+        let (Some(last), Some(t)) = (self.oracle, sensed.truth) else {
+            return false;
+        };
+        (t.theta_o_rad - last.theta_o_rad).abs() > ORACLE_REPLAN_RAD
+            || (t.theta_s_rad - last.theta_s_rad).abs() > ORACLE_REPLAN_RAD
+    }
+}
+
 impl Controller for ClosedLoopController {
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand {
         self.record_tactile(sensed);
-        if self.due(time_s) {
+        let moved = self.oracle_enabled && self.oracle_moved(sensed);
+        if self.due(time_s) || moved {
             if let Some(m) = self.measurement(sensed) {
                 let scale = match self.gate {
                     Some(g) if self.slow_left > 0 => {
@@ -524,6 +567,10 @@ impl Controller for ClosedLoopController {
                     .then(|| step.knot.and_then(|z| self.clamp_rotation(&z, &m, scale)))
                     .flatten();
                 self.held = Some(clamped.unwrap_or(step.command));
+                if self.oracle_enabled {
+                    self.oracle = Some(m);
+                    self.next_solve_s = time_s + self.period_s;
+                }
             }
         }
         let command = self.held.unwrap_or_else(|| self.start.command(time_s));

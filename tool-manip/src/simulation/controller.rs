@@ -6,12 +6,26 @@ use crate::plant::GripperCommand;
 use crate::sensors::{EncoderSample, TactileSample};
 
 /// What the robot knows at a control instant: the newest estimate and the
-/// newest raw readings (never the plant's true state).
+/// newest raw readings; the plant's true state only in an oracle trial.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Sensed<'a> {
     pub estimate: Option<&'a Estimate>,
     pub encoder: Option<EncoderSample>,
     pub tactile: Option<TactileSample>,
+    /// The plant's true state, given only when [`crate::simulation::TrialConfig::oracle`]
+    /// is set (a diagnostic: what a controller could do with perfect, instant sensing).
+    pub truth: Option<Truth>,
+}
+
+/// The plant's true state at a control instant (for the oracle).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Truth {
+    pub theta_o_rad: f64,
+    pub pivot_m: [f64; 2],
+    /// The object's true size (w, h).
+    pub size_m: [f64; 2],
+    pub theta_g_rad: f64,
+    pub theta_s_rad: f64,
 }
 
 /// One controller solve, for the trial's rows.

@@ -9,7 +9,7 @@ mod runner;
 
 pub use crate::planner::Reference;
 pub use closed_loop::{ClosedLoopController, ClosedLoopError, ClosedLoopOptions, TransientGate};
-pub use controller::{Controller, Sensed, SolveRecord};
+pub use controller::{Controller, Sensed, SolveRecord, Truth};
 pub use disturbance::{
     parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse, MAX_PULSE_N,
     MAX_SLIP_DEG, PULSE_DURATION_S,

@@ -11,7 +11,7 @@ use crate::planar::rotate;
 use crate::planner::Plan;
 use crate::plant::{
     initial_state, Body, ContactMode, ContactPair, ExternalForce, FailureKind, FailureMonitor,
-    Plant, PlantConfig, StepReport, GRIPPER, OBJECT, TOOL,
+    Plant, PlantConfig, PlantState, StepReport, GRIPPER, OBJECT, TOOL,
 };
 use crate::scenario::Scenario;
 use crate::sensors::{
@@ -19,7 +19,7 @@ use crate::sensors::{
     TactileSensor,
 };
 
-use super::controller::{Controller, Sensed, SolveRecord};
+use super::controller::{Controller, Sensed, SolveRecord, Truth};
 use super::disturbance::{Disturbance, ForcePulse, MAX_SLIP_DEG};
 use super::open_loop::OpenLoopController;
 use crate::planner::Reference;
@@ -53,6 +53,9 @@ pub struct TrialConfig {
     /// When set (e.g. by SIGINT), the trial ends at its next plant step with
     /// [`TrialError::Stopped`].
     pub stop: Option<StopToken>,
+    /// Hand the controller the plant's true state every step ([`Sensed::truth`]): the
+    /// oracle diagnostic, never a real controller's input.
+    pub oracle: bool,
 }
 
 impl TrialConfig {
@@ -76,6 +79,7 @@ impl TrialConfig {
             post_failure_s: 5.0,
             estimator_period_s: ESTIMATOR_PERIOD_S,
             stop: None,
+            oracle: false,
         }
     }
 
@@ -431,6 +435,9 @@ pub fn run_trial<'a>(
             estimate: perception.estimator.estimate(),
             encoder: perception.last_encoder,
             tactile: perception.last_tactile,
+            truth: c
+                .oracle
+                .then(|| truth(plant.state(), plant.pivot_a_m(), &c.plant_scenario)),
         };
         let command = controller.command(t, &sensed);
         let solve = controller.last_solve();
@@ -572,6 +579,21 @@ fn row(
         est_size_m: estimate.map_or([f64::NAN; 2], |e| e.size_m),
         tool_contact: tool_contact_features(report),
         b_tip_offset_m: b_tip_offset_m(report, plant_scenario),
+    }
+}
+
+fn truth(state: &PlantState, pivot_m: [f64; 2], plant_scenario: &Scenario) -> Truth {
+    let [_, _, theta_g] = state.gripper();
+    let [_, _, theta_t] = state.tool();
+    Truth {
+        theta_o_rad: state.object()[2],
+        pivot_m,
+        size_m: [
+            plant_scenario.object.width_m,
+            plant_scenario.object.height_m,
+        ],
+        theta_g_rad: theta_g,
+        theta_s_rad: theta_t - theta_g - plant_scenario.tool.gamma_rad,
     }
 }
 
