@@ -2,54 +2,30 @@
 //! (MODEL.md §2.5-2.7, §2.10, Appendix B). Everything here runs inside solver callbacks:
 //! no heap allocation, trigonometry evaluated once per call.
 
-use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
+use std::f64::consts::FRAC_1_SQRT_2;
 
+use super::rows::{hessian_position, jac_full_position, JAC_FULL};
 use super::*;
 use crate::params::ModelParams;
 
-/// Jacobian entries per knot for a general tool (46 when s_x == 0, see [`KnotModel::new`]).
-pub const NNZ_JAC_MAX: usize = 47;
-/// Lagrangian-Hessian entries per knot (lower triangle, including the cost-only u diagonal).
-pub const NNZ_HESS: usize = 12;
+/// Position of E6's f_n entry (value s_x) in the full pattern; dropped when s_x == 0.
+const JAC_E6_FN: usize = jac_full_position(ROW_E6, F_N);
 
-/// All 47 potential Jacobian entries (row, var), sorted by row then var.
-#[rustfmt::skip]
-const JAC_FULL: [(usize, usize); NNZ_JAC_MAX] = [
-    (ROW_E1, TH_T), (ROW_E1, F_AX), (ROW_E1, F_T), (ROW_E1, F_N),
-    (ROW_E2, TH_T), (ROW_E2, F_AY), (ROW_E2, F_T), (ROW_E2, F_N),
-    (ROW_E3, TH_O), (ROW_E3, TH_T), (ROW_E3, F_T), (ROW_E3, F_N),
-    (ROW_E4, TH_T), (ROW_E4, TH_G), (ROW_E4, F_T), (ROW_E4, F_N), (ROW_E4, U_X), (ROW_E4, U_Y),
-    (ROW_E5, TH_T), (ROW_E5, TH_G), (ROW_E5, F_T), (ROW_E5, F_N), (ROW_E5, U_X), (ROW_E5, U_Y),
-    (ROW_E6, TH_T), (ROW_E6, F_T), (ROW_E6, F_N),
-    (ROW_E7, TH_T), (ROW_E7, TH_G),
-    (ROW_I1, F_AX), (ROW_I1, F_AY),
-    (ROW_I2, F_AX), (ROW_I2, F_AY),
-    (ROW_I3, F_T), (ROW_I3, F_N),
-    (ROW_I4, F_T), (ROW_I4, F_N),
-    (ROW_I5, TH_O), (ROW_I5, TH_T), (ROW_I5, F_T), (ROW_I5, F_N),
-    (ROW_I6, TH_O), (ROW_I6, TH_T), (ROW_I6, F_T), (ROW_I6, F_N),
-    (ROW_G1, TH_O), (ROW_G1, TH_T),
-];
+/// Writes Jacobian values by (row, var) name into a full-pattern array; each position is
+/// resolved at compile time, so an entry the row does not declare is a build error.
+macro_rules! put_jacobian {
+    ($out:ident, $row:ident: $($var:ident => $value:expr),+ $(,)?) => {
+        $($out[{ const K: usize = jac_full_position($row, $var); K }] = $value;)+
+    };
+}
 
-/// Position of E6's f_n entry (value s_x) in [`JAC_FULL`]; dropped when s_x == 0.
-const JAC_E6_FN: usize = 26;
-
-/// Lower-triangle Hessian entries (i, j), i >= j, sorted by i then j.
-/// (u_x,u_x) and (u_y,u_y) are zero for the constraints; they exist for the cost.
-pub const HESSIAN_STRUCTURE: [(usize, usize); NNZ_HESS] = [
-    (TH_O, TH_O),
-    (TH_T, TH_O),
-    (TH_T, TH_T),
-    (TH_G, TH_G),
-    (F_T, TH_O),
-    (F_T, TH_T),
-    (F_N, TH_O),
-    (F_N, TH_T),
-    (U_X, TH_G),
-    (U_X, U_X),
-    (U_Y, TH_G),
-    (U_Y, U_Y),
-];
+/// Writes Hessian values by (i, j) name into [`HESSIAN_STRUCTURE`] order, positions resolved
+/// at compile time.
+macro_rules! put_hessian {
+    ($out:ident, $(($i:ident, $j:ident) => $value:expr),+ $(,)?) => {
+        $($out[{ const K: usize = hessian_position($i, $j); K }] = $value;)+
+    };
+}
 
 /// Precomputed constants and the static sparsity of one knot. Build once per parameter set;
 /// the evaluation methods take the knot's [`NV`] variables in the order of `TH_O`..`U_Y`.
@@ -160,16 +136,14 @@ impl KnotModel {
         HESSIAN_STRUCTURE.iter().position(|&e| e == key)
     }
 
-    /// Row bounds: equalities [0, 0]; E6 [−m, m] with m = `moment_max_nm` (§2.13);
-    /// I1-I6 [−∞, 0]; G1 [π/2 + κ, π − κ].
+    /// Row bounds from each row's declared [`RowBound`]: equalities [0, 0]; E6 [−m, m] with
+    /// m = `moment_max_nm` (§2.13); I1-I6 [−∞, 0]; G1 [π/2 + κ, π − κ].
     pub fn row_bounds(&self, kappa_rad: f64, moment_max_nm: f64) -> ([f64; NR], [f64; NR]) {
         let mut lower = [0.0; NR];
         let mut upper = [0.0; NR];
-        lower[ROW_E6] = -moment_max_nm;
-        upper[ROW_E6] = moment_max_nm;
-        lower[ROW_I1..=ROW_I6].fill(f64::NEG_INFINITY);
-        lower[ROW_G1] = FRAC_PI_2 + kappa_rad;
-        upper[ROW_G1] = PI - kappa_rad;
+        for (r, row) in ROWS.iter().enumerate() {
+            (lower[r], upper[r]) = row.bound.interval(kappa_rad, moment_max_nm);
+        }
         (lower, upper)
     }
 
@@ -250,8 +224,7 @@ impl KnotModel {
         }
     }
 
-    /// All 47 partials in [`JAC_FULL`] order (Appendix B).
-    #[rustfmt::skip]
+    /// All partials in [`JAC_FULL`] order (Appendix B).
     fn jacobian_full(&self, z: &[f64]) -> [f64; NNZ_JAC_MAX] {
         let e = self.eval(z);
         let (c_t, s_t, c_g, s_g, c_e, s_e) = (e.c_t, e.s_t, e.c_g, e.s_g, e.c_e, e.s_e);
@@ -266,32 +239,29 @@ impl KnotModel {
         let e3_o = -e3_t + self.object_weight_n * (c_x * e.s_o + c_y * e.c_o);
         let i5_t = -e.fv_y - rho * e.fv_x;
         let i6_t = e.fv_y - rho * e.fv_x;
-        [
-            // E1
-            -fb_y, 1.0, c_t, -s_t,
-            // E2
-            fb_x, 1.0, s_t, c_t,
-            // E3
-            e3_o, e3_t, e.arm_a, e.arm_b,
-            // E4
-            fb_y, -fg_y, -c_t, s_t, c_g, -s_g,
-            // E5
-            -fb_x, fg_x, -s_t, -c_t, s_g, c_g,
-            // E6
-            self.tool_weight_n * (s_t * v_x + c_t * v_y), -s_y, s_x,
-            // E7
-            1.0, -1.0,
-            // I1, I2
-            1.0, -mu_a, -1.0, -mu_a,
-            // I3, I4
-            1.0, -mu_b, -1.0, -mu_b,
-            // I5
-            -i5_t, i5_t, c_e - rho * s_e, -s_e - rho * c_e,
-            // I6
-            -i6_t, i6_t, -c_e - rho * s_e, s_e - rho * c_e,
-            // G1
-            -1.0, 1.0,
-        ]
+        // Every declared entry is written below; one left out would stay 0 and fail the
+        // pattern test ("extra J").
+        let mut j = [0.0; NNZ_JAC_MAX];
+        put_jacobian!(j, ROW_E1: TH_T => -fb_y, F_AX => 1.0, F_T => c_t, F_N => -s_t);
+        put_jacobian!(j, ROW_E2: TH_T => fb_x, F_AY => 1.0, F_T => s_t, F_N => c_t);
+        put_jacobian!(j, ROW_E3: TH_O => e3_o, TH_T => e3_t, F_T => e.arm_a, F_N => e.arm_b);
+        put_jacobian!(j, ROW_E4:
+            TH_T => fb_y, TH_G => -fg_y, F_T => -c_t, F_N => s_t, U_X => c_g, U_Y => -s_g);
+        put_jacobian!(j, ROW_E5:
+            TH_T => -fb_x, TH_G => fg_x, F_T => -s_t, F_N => -c_t, U_X => s_g, U_Y => c_g);
+        put_jacobian!(j, ROW_E6:
+            TH_T => self.tool_weight_n * (s_t * v_x + c_t * v_y), F_T => -s_y, F_N => s_x);
+        put_jacobian!(j, ROW_E7: TH_T => 1.0, TH_G => -1.0);
+        put_jacobian!(j, ROW_I1: F_AX => 1.0, F_AY => -mu_a);
+        put_jacobian!(j, ROW_I2: F_AX => -1.0, F_AY => -mu_a);
+        put_jacobian!(j, ROW_I3: F_T => 1.0, F_N => -mu_b);
+        put_jacobian!(j, ROW_I4: F_T => -1.0, F_N => -mu_b);
+        put_jacobian!(j, ROW_I5:
+            TH_O => -i5_t, TH_T => i5_t, F_T => c_e - rho * s_e, F_N => -s_e - rho * c_e);
+        put_jacobian!(j, ROW_I6:
+            TH_O => -i6_t, TH_T => i6_t, F_T => -c_e - rho * s_e, F_N => s_e - rho * c_e);
+        put_jacobian!(j, ROW_G1: TH_O => -1.0, TH_T => 1.0);
+        j
     }
 
     /// Σ_i λ_i ∇² row_i in [`HESSIAN_STRUCTURE`] order; overwrites `out` (u diagonal gets 0).
@@ -320,18 +290,21 @@ impl KnotModel {
             l(ROW_E3) * e.arm_b + l(ROW_I5) * (-s_e - rho * c_e) + l(ROW_I6) * (s_e - rho * c_e);
         let fn_delta =
             -l(ROW_E3) * e.arm_a + l(ROW_I5) * (-c_e + rho * s_e) + l(ROW_I6) * (c_e + rho * s_e);
-        out[0] = delta_dd + l(ROW_E3) * self.object_gravity_moment(&e);
-        out[1] = -delta_dd;
-        out[2] = delta_dd - l_bx * fb_x - l_by * fb_y + l(ROW_E6) * e6_tt;
-        out[3] = -l(ROW_E4) * fg_x - l(ROW_E5) * fg_y;
-        out[4] = -ft_delta;
-        out[5] = ft_delta - l_bx * s_t + l_by * c_t;
-        out[6] = -fn_delta;
-        out[7] = fn_delta - l_bx * c_t - l_by * s_t;
-        out[8] = -l(ROW_E4) * s_g + l(ROW_E5) * c_g;
-        out[9] = 0.0;
-        out[10] = -l(ROW_E4) * c_g - l(ROW_E5) * s_g;
-        out[11] = 0.0;
+        // The cost-only entries ((u_x, u_x), (u_y, u_y)) stay 0.
+        let out = &mut out[..NNZ_HESS];
+        out.fill(0.0);
+        put_hessian!(out,
+            (TH_O, TH_O) => delta_dd + l(ROW_E3) * self.object_gravity_moment(&e),
+            (TH_T, TH_O) => -delta_dd,
+            (TH_T, TH_T) => delta_dd - l_bx * fb_x - l_by * fb_y + l(ROW_E6) * e6_tt,
+            (TH_G, TH_G) => -l(ROW_E4) * fg_x - l(ROW_E5) * fg_y,
+            (F_T, TH_O) => -ft_delta,
+            (F_T, TH_T) => ft_delta - l_bx * s_t + l_by * c_t,
+            (F_N, TH_O) => -fn_delta,
+            (F_N, TH_T) => fn_delta - l_bx * c_t - l_by * s_t,
+            (U_X, TH_G) => -l(ROW_E4) * s_g + l(ROW_E5) * c_g,
+            (U_Y, TH_G) => -l(ROW_E4) * c_g - l(ROW_E5) * s_g,
+        );
     }
 }
 
@@ -339,6 +312,8 @@ impl KnotModel {
 // Dense (row, var) loops read like the math they check.
 #[allow(clippy::needless_range_loop)]
 mod tests {
+    use std::f64::consts::{FRAC_PI_2, PI};
+
     use super::super::testing::{all_scenarios, random_state, Rng};
     use super::*;
 
@@ -529,7 +504,8 @@ mod tests {
         for (a, b) in combined.iter().zip(sum) {
             assert!((a - b).abs() < 1e-12, "{a} vs {b}");
         }
-        assert_eq!((combined[9], combined[11]), (0.0, 0.0));
+        let u_diagonal = [hessian_position(U_X, U_X), hessian_position(U_Y, U_Y)];
+        assert_eq!(u_diagonal.map(|k| combined[k]), [0.0, 0.0]);
     }
 
     /// FD never finds a nonzero outside the declared pattern, and every declared entry is
@@ -541,6 +517,7 @@ mod tests {
             let m = KnotModel::new(&p);
             let mut jac_seen = [[0.0f64; NV]; NR];
             let mut hess_seen = [[0.0f64; NV]; NV];
+            let mut row_hess_seen = [[[0.0f64; NV]; NV]; NR];
             for _ in 0..STATES_PER_SCENARIO {
                 let z = random_state(&mut rng);
                 let fd = fd_jacobian(&m, &z);
@@ -560,7 +537,8 @@ mod tests {
                     let fd_h = fd_hessian_of_row(&m, &z, row);
                     for i in 0..NV {
                         for j in 0..=i {
-                            let declared = m.hessian_index(i, j).is_some();
+                            // Declared for this very row, not only somewhere in the union.
+                            let declared = ROWS[row].hessian.contains(&(i, j));
                             assert!(
                                 declared || fd_h[i][j] == 0.0,
                                 "{name}: missing H({}, {}) in {}",
@@ -568,6 +546,9 @@ mod tests {
                                 VAR_NAMES[j],
                                 ROW_NAMES[row]
                             );
+                            assert!(!declared || m.hessian_index(i, j).is_some());
+                            row_hess_seen[row][i][j] =
+                                row_hess_seen[row][i][j].max(fd_h[i][j].abs());
                             hess_seen[i][j] = hess_seen[i][j].max(fd_h[i][j].abs());
                         }
                     }
@@ -586,6 +567,22 @@ mod tests {
                     ROW_NAMES[r],
                     VAR_NAMES[v]
                 );
+            }
+            for (row, decl) in ROWS.iter().enumerate() {
+                for &(i, j) in decl.hessian {
+                    // E6's (θ_T, θ_T) is m_T g (cT v_x − sT v_y): zero when t == s, as above.
+                    if e6_theta_t_vanishes && row == ROW_E6 {
+                        assert_eq!(row_hess_seen[row][i][j], 0.0);
+                        continue;
+                    }
+                    assert!(
+                        row_hess_seen[row][i][j] > 1e-6,
+                        "{name}: extra H({}, {}) in {}",
+                        VAR_NAMES[i],
+                        VAR_NAMES[j],
+                        decl.name
+                    );
+                }
             }
             for &(i, j) in m.hessian_structure() {
                 if (i == U_X || i == U_Y) && i == j {

@@ -1,7 +1,9 @@
 //! Per-knot mechanics of the quasi-static tool-manipulation model (MODEL.md §2.4-2.10, App. B).
 //!
 //! One knot has [`NV`] = 9 variables and [`NR`] = 14 rows:
-//! * [`knot`]: the rows E1-E7, I1-I6, G1 with hand-coded sparse Jacobian and Hessian, for the NLP;
+//! * [`rows`]: the one declaration of the rows E1-E7, I1-I6, G1 (name, bound, Jacobian and
+//!   Hessian entries), from which the patterns, names, bounds and value positions derive;
+//! * [`knot`]: their values with hand-coded sparse Jacobian and Hessian, for the NLP;
 //! * [`geometry`]: an independent world-frame force/moment balance, for checking solutions;
 //! * [`statics`]: the exact static solve of a knot from its two DOF (θ_O, θ_T);
 //! * [`checks`]: named physical violations and the planner's start/goal feasibility screens.
@@ -10,6 +12,7 @@ pub mod chain;
 pub mod checks;
 pub mod geometry;
 pub mod knot;
+pub mod rows;
 pub mod statics;
 
 #[cfg(test)]
@@ -21,13 +24,16 @@ pub use checks::{
 pub use geometry::{
     balance_residuals, knot_points, BalanceResiduals, KnotPoints, PAD_LENGTH_M, REFERENCE_POINTS_M,
 };
-pub use knot::{KnotModel, HESSIAN_STRUCTURE, NNZ_HESS, NNZ_JAC_MAX};
+pub use knot::KnotModel;
+pub use rows::{
+    RowBound, RowDecl, COST_HESSIAN, HESSIAN_STRUCTURE, NNZ_HESS, NNZ_JAC_MAX, NR, ROWS, ROW_E1,
+    ROW_E2, ROW_E3, ROW_E4, ROW_E5, ROW_E6, ROW_E7, ROW_G1, ROW_I1, ROW_I2, ROW_I3, ROW_I4, ROW_I5,
+    ROW_I6, ROW_NAMES,
+};
 pub use statics::{static_knot, StaticsError};
 
 /// Variables per knot.
 pub const NV: usize = 9;
-/// Rows per knot.
-pub const NR: usize = 14;
 
 // Variable order within a knot (MODEL.md §2.4).
 /// θ_O: object angle (rad).
@@ -52,39 +58,4 @@ pub const U_Y: usize = 8;
 /// Short variable names, indexed by the constants above.
 pub const VAR_NAMES: [&str; NV] = [
     "theta_o", "theta_t", "theta_g", "f_ax", "f_ay", "f_t", "f_n", "u_x", "u_y",
-];
-
-// Row order within a knot: equalities, then one-sided inequalities (≤ 0), then the ranged G1.
-pub const ROW_E1: usize = 0;
-pub const ROW_E2: usize = 1;
-pub const ROW_E3: usize = 2;
-pub const ROW_E4: usize = 3;
-pub const ROW_E5: usize = 4;
-/// E6 is an equality, or a ranged row with the bounded grasp moment (MODEL.md §2.13).
-pub const ROW_E6: usize = 5;
-pub const ROW_E7: usize = 6;
-pub const ROW_I1: usize = 7;
-pub const ROW_I2: usize = 8;
-pub const ROW_I3: usize = 9;
-pub const ROW_I4: usize = 10;
-pub const ROW_I5: usize = 11;
-pub const ROW_I6: usize = 12;
-pub const ROW_G1: usize = 13;
-
-/// Human-readable row names for diagnostics, indexed by the `ROW_*` constants.
-pub const ROW_NAMES: [&str; NR] = [
-    "E1 object force x",
-    "E2 object force y",
-    "E3 object moment about A",
-    "E4 tool force x",
-    "E5 tool force y",
-    "E6 tool moment about S",
-    "E7 grasp coupling",
-    "I1 floor friction +x at A",
-    "I2 floor friction -x at A",
-    "I3 tool friction +x_T at B",
-    "I4 tool friction -x_T at B",
-    "I5 vertex cone +x_V at B",
-    "I6 vertex cone -x_V at B",
-    "G1 supporting-line angle delta",
 ];
