@@ -2,8 +2,9 @@
 //! whose tip pushes the top corner B of a box so that it pivots about its bottom corner A.
 //!
 //! Layers, each importing only the ones before it:
-//! * [`params`], [`planar`], [`rng`]: physical constants, planar vectors and the one rotation,
-//!   the one seeded generator;
+//! * [`params`], [`planar`], [`rng`], [`tool`]: physical constants, planar vectors and the one
+//!   rotation, the one seeded generator, the one tool shape (the mechanics' tip plane and the
+//!   plant's polygon);
 //! * [`mechanics`]: the per-knot rows (1)-(4) with hand-coded sparse Jacobians and Hessians;
 //! * [`scenario`]: TOML scenarios, `--set` overrides, the catalogue, validation;
 //! * [`command`]: the gripper command and the grasp-point kinematics;
@@ -54,3 +55,4 @@ pub mod rng;
 pub mod scenario;
 pub mod sensors;
 pub mod simulation;
+pub mod tool;

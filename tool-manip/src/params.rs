@@ -1,5 +1,7 @@
 //! Physical constants of the quasi-static knot model (MODEL.md §2.2-2.8), SI units.
 
+use crate::tool::ToolGeometry;
+
 /// Standard gravity used throughout the model [m/s²].
 pub const GRAVITY_MPS2: f64 = 9.81;
 
@@ -23,11 +25,11 @@ pub struct ModelParams {
     pub vertex_rho: f64,
     /// m_T.
     pub tool_mass_kg: f64,
-    /// s: grasp centre S in Σ_T.
+    /// s: grasp centre S in Σ_T ([`ToolGeometry::grasp_m`], see `Scenario::model_params`).
     pub tool_grasp_m: [f64; 2],
-    /// t: tool COM T in Σ_T.
+    /// t: tool COM T in Σ_T ([`ToolGeometry::com_m`]).
     pub tool_com_m: [f64; 2],
-    /// γ_T: angle of Σ_T relative to Σ_G at zero in-grasp slip.
+    /// γ_T: angle of Σ_T relative to Σ_G at zero in-grasp slip ([`ToolGeometry::gamma_rad`]).
     pub tool_gamma_rad: f64,
     /// μ_B: friction between tool tip plane P and vertex B.
     pub tool_mu: f64,
@@ -38,6 +40,7 @@ pub struct ModelParams {
 impl ModelParams {
     /// Canonical scenario P0 (MODEL.md §2.8): box O1, tool T1, floor S3.
     pub fn p0() -> Self {
+        let t1 = ToolGeometry::t1();
         Self {
             gravity_mps2: GRAVITY_MPS2,
             object_width_m: 0.10,
@@ -47,9 +50,9 @@ impl ModelParams {
             floor_mu: 0.5,
             vertex_rho: 1.0,
             tool_mass_kg: 0.05,
-            tool_grasp_m: [0.0, -0.20],
-            tool_com_m: [0.0, -0.15],
-            tool_gamma_rad: 0.0,
+            tool_grasp_m: t1.grasp_m,
+            tool_com_m: t1.com_m,
+            tool_gamma_rad: t1.gamma_rad,
             tool_mu: 0.4,
             theta_s_rad: 0.0,
         }

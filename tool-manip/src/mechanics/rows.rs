@@ -1,13 +1,13 @@
 //! The one declaration of a knot's rows (MODEL.md §2.5-2.7, §2.10, §2.13, Appendix B).
 //!
-//! Each row is declared once in the `declare_rows!` table below: its index constant, its diagnostic
-//! name, its bound kind, the variables its Jacobian row depends on and the lower-triangle
-//! entries its Hessian may have. Everything else is derived from that table at compile time:
-//! [`NR`], [`ROW_NAMES`], the full Jacobian pattern, [`NNZ_JAC_MAX`], the Hessian pattern
-//! [`HESSIAN_STRUCTURE`] (the union over the rows and the stage cost) and [`NNZ_HESS`], and the
-//! position of every entry ([`jac_full_position`], [`hessian_position`]), which `knot.rs` uses
-//! to write each value by name. A new row or a new dependency is one edit here plus its
-//! formula in `knot.rs`; the FD and pattern tests then check both.
+//! Each row is declared once in the `declare_rows!` table below: its index constant, its
+//! diagnostic name, its bound kind, the variables its Jacobian row depends on and the
+//! lower-triangle entries its Hessian may have. Everything else is derived from that table at
+//! compile time: [`NR`], [`ROW_NAMES`], the full Jacobian pattern, [`NNZ_JAC_MAX`], the Hessian
+//! pattern [`HESSIAN_STRUCTURE`] (the union over the rows and the stage cost) and [`NNZ_HESS`],
+//! and the position of every entry, which `knot.rs` uses to write each value by name (an entry
+//! a row does not declare is a build error). A new row or a new dependency is one edit here
+//! plus its formula in `knot.rs`; the FD and pattern tests then check both.
 
 use super::{F_AX, F_AY, F_N, F_T, NV, TH_G, TH_O, TH_T, U_X, U_Y};
 

@@ -282,7 +282,7 @@ mod tests {
     fn normal_row_is_the_gap_derivative() {
         let geometry = ContactGeometry {
             object: Polygon::object(0.1, 0.15),
-            tool: Polygon::tool([0.0, -0.2], 0.01, 0.3).unwrap(),
+            tool: Polygon::tool(&crate::tool::ToolGeometry::t1()).unwrap(),
             floor_height_m: 0.0,
             floor_mu: 0.5,
             tool_mu: 0.4,

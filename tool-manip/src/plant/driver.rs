@@ -2,14 +2,15 @@
 //! reports contacts, forces and the grasp state after every step.
 
 use crate::scenario::Scenario;
+use crate::tool::{ToolGeometry, ToolShapeError};
 
 use super::config::{validate_scenario, PlantConfig};
 use super::contact::{detect, Contact, ContactGeometry, ContactPair};
 use super::controller::{spring_wrench, GripperCommand};
 use super::error::PlantError;
 use super::geometry::{
-    apply_displacement, arm, generalized_force, norm, sub, to_world, Inertia, Polygon,
-    PolygonError, Vec2, POLYGON_VERTICES,
+    apply_displacement, arm, generalized_force, norm, sub, to_world, Inertia, Polygon, Vec2,
+    POLYGON_VERTICES,
 };
 use super::grasp::{relative_pose, GraspModel};
 use super::program::{StepProgram, StepSolution, StepTerms};
@@ -102,6 +103,8 @@ pub struct StepReport {
 #[derive(Clone, Debug)]
 pub struct Plant {
     config: PlantConfig,
+    /// The tool's shape, from which both its polygon and its grasp kinematics are built.
+    tool: ToolGeometry,
     geometry: ContactGeometry,
     tool_inertia: Inertia,
     object_inertia: Inertia,
@@ -146,12 +149,12 @@ impl Plant {
                 reason: format!("q must be finite, got {:?}", initial.q),
             });
         }
-        let tool = Polygon::tool(s.tool.grasp_m, s.tool.tip_width_m, s.tool.length_m)
-            .map_err(tool_shape_error)?;
+        // The same tip face the mechanics assume (see `crate::tool`).
+        let tool = s.tool_geometry();
         let (o, t) = (&s.object, &s.tool);
         let geometry = ContactGeometry {
             object: Polygon::object(o.width_m, o.height_m),
-            tool,
+            tool: Polygon::tool(&tool).map_err(tool_shape_error)?,
             floor_height_m: o.pivot_m[1],
             floor_mu: s.floor.mu,
             tool_mu: t.mu,
@@ -165,18 +168,19 @@ impl Plant {
         };
         let tool_inertia = Inertia {
             mass_kg: t.mass_kg,
-            com_body_m: t.com_m,
-            inertia_com_kgm2: t.mass_kg * (t.length_m.powi(2) + t.tip_width_m.powi(2)) / 12.0,
+            com_body_m: tool.com_m,
+            inertia_com_kgm2: t.mass_kg * (tool.length_m.powi(2) + tool.tip_width_m.powi(2)) / 12.0,
         };
         let grasp = GraspModel::new(
-            t.grasp_m,
-            t.gamma_rad,
+            tool.grasp_m,
+            tool.gamma_rad,
             config.grasp_mu,
             config.grip_force_n,
             config.pad_mean_radius_m,
         );
         Ok(Self {
             config: config.clone(),
+            tool,
             geometry,
             tool_inertia,
             object_inertia,
@@ -195,6 +199,11 @@ impl Plant {
 
     pub fn config(&self) -> &PlantConfig {
         &self.config
+    }
+
+    /// The tool's shape (its tip face is the mechanics' tip plane).
+    pub fn tool_geometry(&self) -> &ToolGeometry {
+        &self.tool
     }
 
     /// Time since the start (s): steps × h, so it does not accumulate rounding.
@@ -413,21 +422,8 @@ fn check_inputs(cmd: &GripperCommand, external: &[ExternalForce]) -> Result<(), 
     Ok(())
 }
 
-fn tool_shape_error(e: PolygonError) -> PlantError {
-    match e {
-        PolygonError::ZeroGraspVector => PlantError::scenario(
-            "tool.grasp_m",
-            "must be non-zero: it defines the tool axis a = s/|s|",
-        ),
-        PolygonError::AxisNotBehindTip => PlantError::scenario(
-            "tool.grasp_m",
-            "the tool axis a = s/|s| must point away from the object (s_y < 0 in Σ_T)",
-        ),
-        PolygonError::NotConvex => PlantError::scenario(
-            "tool.length_m",
-            "the tool polygon is degenerate: the stick must be longer than its bevelled tip",
-        ),
-    }
+fn tool_shape_error(e: ToolShapeError) -> PlantError {
+    PlantError::scenario(e.field(), e.to_string())
 }
 
 fn add_block(force: &mut [f64; NQ], offset: usize, value: [f64; 3]) {

@@ -1,5 +1,6 @@
 //! Planar rigid-body geometry of the plant (MODEL.md §2.1, §3.1): small 2-vector helpers,
-//! material-point Jacobians, the SE(2) pose update and the object and tool polygons.
+//! material-point Jacobians, the SE(2) pose update and the object and tool polygons (the tool's
+//! from the [`ToolGeometry`] the mechanics share).
 //!
 //! A body pose is `[x, y, θ]` of its frame origin in Σ_W (angles CCW). A displacement
 //! `Δq_b = [Δx, Δy, Δθ]` moves the material point at world offset `r` from the origin by
@@ -7,6 +8,7 @@
 
 pub use crate::planar::Vec2;
 pub(crate) use crate::planar::{add, cross, dot, norm, perp, rotate, scale, sub};
+use crate::tool::{ToolGeometry, ToolShapeError};
 
 /// Number of vertices of both plant polygons (a rectangle and a stick).
 pub const POLYGON_VERTICES: usize = 4;
@@ -62,18 +64,6 @@ pub struct Polygon {
     pub vertices: [Vec2; POLYGON_VERTICES],
 }
 
-/// Why a polygon could not be built from the scenario's tool geometry.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum PolygonError {
-    /// The grasp centre s is (numerically) at the tip, so the tool axis is undefined.
-    ZeroGraspVector,
-    /// The stick does not lie behind the tip plane (a_y ≥ 0 in Σ_T): the axis would point into
-    /// the object or along P.
-    AxisNotBehindTip,
-    /// The vertices are not a convex counter-clockwise quadrilateral.
-    NotConvex,
-}
-
 impl Polygon {
     /// The object rectangle [0, w] × [0, h] in Σ_O. Vertices: 0 = A (0, 0), 1 = bottom-right
     /// (w, 0), 2 = B (w, h), 3 = top-left (0, h); edge 0 is the bottom face.
@@ -88,52 +78,12 @@ impl Polygon {
         }
     }
 
-    /// The tool stick in Σ_T: width t_w (perpendicular to its axis), running from the tip plane
-    /// P (y_T = 0) a length L along the axis a = s/|s|. For T1 (a = (0, −1)) it is exactly
-    /// [−t_w/2, t_w/2] × [−L, 0].
-    ///
-    /// Vertices: 0, 1 = the two ends of the tip face (edge 0 lies in P, outward normal +y_T,
-    /// centred on c), 2, 3 = the back corners. For a bevelled tool the tip face is the section of
-    /// the stick by P, t_w / cos β long.
-    pub(crate) fn tool(
-        grasp_m: Vec2,
-        tip_width_m: f64,
-        length_m: f64,
-    ) -> Result<Self, PolygonError> {
-        let s_norm = norm(grasp_m);
-        if s_norm.is_nan() || s_norm <= 1e-9 {
-            return Err(PolygonError::ZeroGraspVector);
-        }
-        let axis = scale(1.0 / s_norm, grasp_m);
-        if axis[1] >= -1e-9 {
-            return Err(PolygonError::AxisNotBehindTip);
-        }
-        // Side direction e = a rotated by +90°: (1, 0) for T1, so vertex 0 is at +x_T.
-        let side = perp(axis);
-        let half = tip_width_m / 2.0;
-        // Where the long edge ±(t_w/2)e + λa meets P (y = 0): λ = ∓(t_w/2) e_y / a_y.
-        let lambda = -half * side[1] / axis[1];
-        let tip_plus = add(scale(half, side), scale(lambda, axis));
-        let tip_minus = add(scale(-half, side), scale(-lambda, axis));
-        let back_minus = add(scale(-half, side), scale(length_m, axis));
-        let back_plus = add(scale(half, side), scale(length_m, axis));
-        let polygon = Self {
-            vertices: [tip_plus, tip_minus, back_minus, back_plus],
-        };
-        if polygon.is_convex_ccw() {
-            Ok(polygon)
-        } else {
-            Err(PolygonError::NotConvex)
-        }
-    }
-
-    /// Every turn between consecutive edges is strictly to the left.
-    pub(crate) fn is_convex_ccw(&self) -> bool {
-        (0..POLYGON_VERTICES).all(|i| {
-            let v = &self.vertices;
-            let e0 = sub(v[(i + 1) % POLYGON_VERTICES], v[i]);
-            let e1 = sub(v[(i + 2) % POLYGON_VERTICES], v[(i + 1) % POLYGON_VERTICES]);
-            cross(e0, e1) > 0.0
+    /// The tool stick in Σ_T: [`ToolGeometry::outline_m`], so its edge 0 (vertices 0, 1) is
+    /// the tip face in the mechanics' tip plane P (y_T = 0, outward normal +y_T, centred on c)
+    /// and vertices 2, 3 are the back corners.
+    pub(crate) fn tool(tool: &ToolGeometry) -> Result<Self, ToolShapeError> {
+        Ok(Self {
+            vertices: tool.outline_m()?,
         })
     }
 
@@ -177,45 +127,6 @@ impl Inertia {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn t1_polygon_is_the_rectangle_of_model_md() {
-        let p = Polygon::tool([0.0, -0.2], 0.01, 0.3).unwrap();
-        let expected = [[0.005, 0.0], [-0.005, 0.0], [-0.005, -0.3], [0.005, -0.3]];
-        for (v, e) in p.vertices.iter().zip(expected) {
-            assert!(
-                (v[0] - e[0]).abs() < 1e-15 && (v[1] - e[1]).abs() < 1e-15,
-                "{v:?}"
-            );
-        }
-    }
-
-    #[test]
-    fn bevelled_tip_face_lies_in_p_and_is_centred_on_c() {
-        let beta = 10f64.to_radians();
-        let s = [-0.2 * beta.sin(), -0.2 * beta.cos()];
-        let p = Polygon::tool(s, 0.01, 0.3).unwrap();
-        let [v0, v1, ..] = p.vertices;
-        assert!(v0[1].abs() < 1e-15 && v1[1].abs() < 1e-15);
-        assert!((v0[0] + v1[0]).abs() < 1e-15);
-        assert!((v0[0] - 0.005 / beta.cos()).abs() < 1e-15);
-    }
-
-    #[test]
-    fn bad_tool_axes_are_errors_not_panics() {
-        assert_eq!(
-            Polygon::tool([0.0, 0.0], 0.01, 0.3),
-            Err(PolygonError::ZeroGraspVector)
-        );
-        assert_eq!(
-            Polygon::tool([0.0, 0.2], 0.01, 0.3),
-            Err(PolygonError::AxisNotBehindTip)
-        );
-        assert_eq!(
-            Polygon::tool([f64::NAN, -0.2], 0.01, 0.3),
-            Err(PolygonError::ZeroGraspVector)
-        );
-    }
 
     #[test]
     fn displacement_keeps_a_zero_velocity_point_fixed() {

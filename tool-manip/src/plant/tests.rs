@@ -596,3 +596,54 @@ fn catalogue_tools_start_on_b_and_step() {
         }
     }
 }
+
+/// The tip face the plant collides with is the tip plane the mechanics assume: for every
+/// catalogue tool and a tilted box, with the mechanics' knot (θ_O, θ_T) placed in the plant
+/// (tip centre c on B), the plant's tool edge 0 passes through the mechanics' B along
+/// R(θ_T) x_T with B between its ends, and the plant's grasp point is the mechanics' S.
+#[test]
+fn plant_tip_face_is_the_mechanics_tip_plane() {
+    use crate::mechanics::{knot_points, NV, TH_G, TH_O, TH_T};
+    for tool in ["T1", "T2", "T3", "T4"] {
+        let s = Scenario::from_toml_str(&format!("tool = \"{tool}\"")).unwrap();
+        let p = s.model_params();
+        let (theta_o, theta_t) = (0.3, 2.4);
+        let mut z = [0.0; NV];
+        z[TH_O] = theta_o;
+        z[TH_T] = theta_t;
+        z[TH_G] = theta_t - p.theta_s_rad - p.tool_gamma_rad;
+        assert_eq!(s.object.pivot_m, [0.0, 0.0]); // knot_points puts A at the origin
+        let knot = knot_points(&p, &z);
+        let object = [s.object.pivot_m[0], s.object.pivot_m[1], theta_o];
+        let mut state = initial_state(&s, z[TH_G], p.theta_s_rad);
+        state.set_block(OBJECT, object);
+        state.set_block(TOOL, [knot.vertex_m[0], knot.vertex_m[1], theta_t]);
+        let plant = Plant::new(&s, &PlantConfig::default(), state).unwrap();
+        let [v0, v1, ..] = plant.tool_polygon_world();
+        let along = geometry::rotate(theta_t, [1.0, 0.0]);
+        let (to_v0, to_v1) = (
+            geometry::sub(v0, knot.vertex_m),
+            geometry::sub(v1, knot.vertex_m),
+        );
+        // On the line of P through B, on either side of B, centred on it.
+        assert!(geometry::cross(along, to_v0).abs() < 1e-15, "{tool}");
+        assert!(geometry::cross(along, to_v1).abs() < 1e-15, "{tool}");
+        assert!(geometry::dot(along, to_v0) > 0.0 && geometry::dot(along, to_v1) < 0.0);
+        assert!(
+            geometry::norm(geometry::add(to_v0, to_v1)) < 1e-15,
+            "{tool}"
+        );
+        let tool_pose = plant.state().tool();
+        let grasp = geometry::to_world(tool_pose, plant.tool_geometry().grasp_m);
+        assert!(
+            geometry::norm(geometry::sub(grasp, knot.grasp_m)) < 1e-15,
+            "{tool}"
+        );
+        // The object's B in the plant is the mechanics' B.
+        let b_plant = plant.object_polygon_world()[2];
+        assert!(
+            geometry::norm(geometry::sub(b_plant, knot.vertex_m)) < 1e-15,
+            "{tool}"
+        );
+    }
+}

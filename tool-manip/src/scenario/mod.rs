@@ -34,6 +34,7 @@ use std::path::Path;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::params::{ModelParams, GRAVITY_MPS2};
+use crate::tool::ToolGeometry;
 
 pub use error::ScenarioError;
 pub use keys::{keys, keys_markdown, KeyDoc};
@@ -127,9 +128,24 @@ impl Scenario {
         self.goal_origin == GoalOrigin::Explicit
     }
 
-    /// The per-knot physical constants for the mechanics (g = 9.81 m/s²).
+    /// The tool's shape, from which both the mechanics ([`Self::model_params`]) and the
+    /// plant's polygon are built.
+    pub fn tool_geometry(&self) -> ToolGeometry {
+        let t = &self.tool;
+        ToolGeometry {
+            grasp_m: t.grasp_m,
+            com_m: t.com_m,
+            gamma_rad: t.gamma_rad,
+            tip_width_m: t.tip_width_m,
+            length_m: t.length_m,
+        }
+    }
+
+    /// The per-knot physical constants for the mechanics (g = 9.81 m/s²), the tool's from
+    /// [`Self::tool_geometry`].
     pub fn model_params(&self) -> ModelParams {
         let (o, t) = (&self.object, &self.tool);
+        let tool = self.tool_geometry();
         ModelParams {
             gravity_mps2: GRAVITY_MPS2,
             object_width_m: o.width_m,
@@ -139,9 +155,9 @@ impl Scenario {
             floor_mu: self.floor.mu,
             vertex_rho: o.vertex_rho,
             tool_mass_kg: t.mass_kg,
-            tool_grasp_m: t.grasp_m,
-            tool_com_m: t.com_m,
-            tool_gamma_rad: t.gamma_rad,
+            tool_grasp_m: tool.grasp_m,
+            tool_com_m: tool.com_m,
+            tool_gamma_rad: tool.gamma_rad,
             tool_mu: t.mu,
             theta_s_rad: self.grasp.theta_s_rad,
         }

@@ -3,6 +3,8 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use crate::tool::ToolShapeError;
+
 #[derive(Debug)]
 pub enum AnimationError {
     /// The directory holds neither `plan.csv` + `plan.json` nor `sim.csv` + `summary.json`.
@@ -18,8 +20,8 @@ pub enum AnimationError {
         line: Option<usize>,
         reason: String,
     },
-    /// The scenario's geometry cannot be drawn (a tool polygon the plant would refuse too).
-    Scenario(String),
+    /// The scenario's tool cannot be drawn (a tool polygon the plant would refuse too).
+    ToolShape(ToolShapeError),
     /// A rendering option is out of range (`--fps`, `--speed`, the frame size).
     Option { name: &'static str, reason: String },
     /// The GIF encoder refused a frame.
@@ -34,7 +36,7 @@ impl AnimationError {
             Self::MissingInput { .. }
                 | Self::Invalid { .. }
                 | Self::Option { .. }
-                | Self::Scenario(_)
+                | Self::ToolShape(_)
         )
     }
 
@@ -67,7 +69,7 @@ impl fmt::Display for AnimationError {
                 reason,
             } => write!(f, "{}: {reason}", path.display()),
             Self::Option { name, reason } => write!(f, "{name}: {reason}"),
-            Self::Scenario(m) => write!(f, "scenario: {m}"),
+            Self::ToolShape(e) => write!(f, "scenario: invalid `{}`: {e}", e.field()),
             Self::Encode { path, reason } => {
                 write!(f, "{}: GIF encoding failed: {reason}", path.display())
             }
@@ -79,6 +81,7 @@ impl std::error::Error for AnimationError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             Self::Io { source, .. } => Some(source),
+            Self::ToolShape(source) => Some(source),
             _ => None,
         }
     }

@@ -112,9 +112,7 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
 impl Bodies {
     fn new(s: &Scenario) -> Result<Self, AnimationError> {
         let t = &s.tool;
-        let tool = Polygon::tool(t.grasp_m, t.tip_width_m, t.length_m).map_err(|e| {
-            AnimationError::Scenario(format!("tool geometry {e:?}: check tool.grasp_m"))
-        })?;
+        let tool = Polygon::tool(&s.tool_geometry()).map_err(AnimationError::ToolShape)?;
         // Σ_G: y_G along the tool axis towards the tip; pads of length ℓ_C either side.
         let (half, pad) = (t.tip_width_m / 2.0, t.pad_length_m / 2.0);
         Ok(Self {
