@@ -7,6 +7,7 @@ mod solver_options;
 mod trajectory_nlp;
 
 pub use initial_guess::initial_guess;
+pub(crate) use plan::solve_failure_text;
 pub use plan::{knot_limits, plan, screen, solve, worst_rows, Plan, PlanError, RowViolation};
 pub use reference::Reference;
 pub use solver_options::PlannerOptions;

@@ -47,7 +47,6 @@ pub enum PlanError {
     /// of its last iterate are named.
     Solve {
         status: Status,
-        message: String,
         worst_rows: Vec<RowViolation>,
     },
     /// Ipopt refused the problem or could not be created.
@@ -74,12 +73,12 @@ impl fmt::Display for PlanError {
             PlanError::GoalInfeasible(v) => {
                 write!(f, "infeasible goal (task.goal_theta_o_rad): {}", list(v))
             }
-            PlanError::Solve {
-                status,
-                message,
-                worst_rows,
-            } => {
-                write!(f, "planning failed: {message} ({status})")?;
+            PlanError::Solve { status, worst_rows } => {
+                write!(
+                    f,
+                    "planning failed: {} ({status})",
+                    solve_failure_text(*status)
+                )?;
                 for r in worst_rows {
                     write!(f, "; {} violated by {:.3e}", r.row, r.violation)?;
                 }
@@ -91,10 +90,21 @@ impl fmt::Display for PlanError {
     }
 }
 
+/// What a [`PlanError::Solve`] with `status` means, in words.
+pub(crate) fn solve_failure_text(status: Status) -> String {
+    match status {
+        Status::InfeasibleProblemDetected => {
+            "Ipopt found the problem locally infeasible".to_owned()
+        }
+        other => format!("Ipopt stopped without a solution: {other}"),
+    }
+}
+
 impl std::error::Error for PlanError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             PlanError::Scenario(e) => Some(e),
+            PlanError::Ipopt(e) => Some(e),
             PlanError::Option(e) => Some(e),
             _ => None,
         }
@@ -165,15 +175,8 @@ pub fn solve(
                 .as_ref()
                 .map(|it| worst_rows(nlp, &it.x, 5))
                 .unwrap_or_default();
-            let message = match f.status {
-                Status::InfeasibleProblemDetected => {
-                    "Ipopt found the problem locally infeasible".to_owned()
-                }
-                other => format!("Ipopt stopped without a solution: {other}"),
-            };
             Err(PlanError::Solve {
                 status: f.status,
-                message,
                 worst_rows,
             })
         }

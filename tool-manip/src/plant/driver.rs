@@ -2,7 +2,7 @@
 //! reports contacts, forces and the grasp state after every step.
 
 use crate::scenario::Scenario;
-use crate::tool::{ToolGeometry, ToolShapeError};
+use crate::tool::ToolGeometry;
 
 use super::config::{validate_scenario, PlantConfig};
 use super::contact::{detect, Contact, ContactGeometry, ContactPair};
@@ -154,7 +154,7 @@ impl Plant {
         let (o, t) = (&s.object, &s.tool);
         let geometry = ContactGeometry {
             object: Polygon::object(o.width_m, o.height_m),
-            tool: Polygon::tool(&tool).map_err(tool_shape_error)?,
+            tool: Polygon::tool(&tool).map_err(PlantError::ToolShape)?,
             floor_height_m: o.pivot_m[1],
             floor_mu: s.floor.mu,
             tool_mu: t.mu,
@@ -420,10 +420,6 @@ fn check_inputs(cmd: &GripperCommand, external: &[ExternalForce]) -> Result<(), 
         }
     }
     Ok(())
-}
-
-fn tool_shape_error(e: ToolShapeError) -> PlantError {
-    PlantError::scenario(e.field(), e.to_string())
 }
 
 fn add_block(force: &mut [f64; NQ], offset: usize, value: [f64; 3]) {

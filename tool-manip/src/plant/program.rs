@@ -94,7 +94,7 @@ impl StepProgram {
             status => {
                 return Err(PlantError::SolverFailed {
                     time_s,
-                    status: format!("{status:?}"),
+                    status,
                     iterations: solution.iterations,
                 })
             }
@@ -142,7 +142,7 @@ impl StepProgram {
             DefaultSolver::new(&p, &q, &a, &self.rhs, &cones, settings()).map_err(|e| {
                 PlantError::SolverSetup {
                     time_s,
-                    message: e.to_string(),
+                    source: std::sync::Arc::new(e),
                 }
             })?;
         solver.solve();

@@ -564,10 +564,9 @@ fn bad_inputs_are_errors_and_never_corrupt_the_state() {
     s_bad.tool.grasp_m = [0.0, 0.0];
     assert!(matches!(
         Plant::new(&s_bad, &PlantConfig::default(), before),
-        Err(PlantError::InvalidScenario {
-            field: "tool.grasp_m",
-            ..
-        })
+        Err(PlantError::ToolShape(
+            crate::tool::ToolShapeError::ZeroGraspVector
+        ))
     ));
     let mut nan_state = before;
     nan_state.q[4] = f64::NAN;

@@ -7,7 +7,7 @@ use std::time::Duration;
 use ipopt::Status;
 use serde::{Deserialize, Serialize};
 
-use crate::planner::{Plan, PlanError, RowViolation};
+use crate::planner::{solve_failure_text, Plan, PlanError, RowViolation};
 
 /// How planning one combination ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -101,10 +101,12 @@ fn classify(result: &Result<Plan, PlanError>) -> (Outcome, String) {
             | PlanError::GoalInfeasible(_)),
         ) => (Outcome::Refused, e.to_string()),
         Err(PlanError::Solve {
-            status: Status::InfeasibleProblemDetected,
-            message,
+            status: status @ Status::InfeasibleProblemDetected,
             worst_rows,
-        }) => (Outcome::Infeasible, rows_text(worst_rows, message)),
+        }) => (
+            Outcome::Infeasible,
+            rows_text(worst_rows, &solve_failure_text(*status)),
+        ),
         Err(e) => (Outcome::Failed, e.to_string()),
     }
 }
@@ -224,7 +226,6 @@ mod tests {
     fn ipopt_infeasibility_names_the_worst_rows_and_other_failures_fail() {
         let infeasible = row(Err(PlanError::Solve {
             status: Status::InfeasibleProblemDetected,
-            message: "locally infeasible".into(),
             worst_rows: vec![RowViolation {
                 row: "E3 object moment about A at knot 4".into(),
                 violation: 0.02,
@@ -237,7 +238,6 @@ mod tests {
         );
         let failed = row(Err(PlanError::Solve {
             status: Status::MaximumIterationsExceeded,
-            message: "stopped".into(),
             worst_rows: vec![],
         }));
         assert_eq!(failed.outcome, Outcome::Failed);

@@ -30,9 +30,12 @@ pub enum ScenarioError {
     },
     /// An override names a key that no section has.
     UnknownKey { key: String, valid: Vec<String> },
-    /// An override that is not `key=value` or whose value is not a valid TOML value of the
-    /// right type.
-    BadOverride { spec: String, reason: String },
+    /// An override that is not `key=value` (`source` is `None`) or whose value is not a valid
+    /// TOML value of the right type (`source` is toml's error).
+    BadOverride {
+        spec: String,
+        source: Option<Box<toml::de::Error>>,
+    },
     /// A value outside its physical or numerical range (see [`super::Scenario::validate`]).
     Invalid { field: String, reason: String },
 }
@@ -75,7 +78,16 @@ impl fmt::Display for ScenarioError {
             Self::UnknownKey { key, valid } => {
                 write!(f, "unknown key `{key}`; valid keys: {}", valid.join(", "))
             }
-            Self::BadOverride { spec, reason } => write!(f, "bad override `{spec}`: {reason}"),
+            Self::BadOverride { spec, source: None } => {
+                write!(
+                    f,
+                    "bad override `{spec}`: expected key=value, e.g. task.knots=200"
+                )
+            }
+            Self::BadOverride {
+                spec,
+                source: Some(e),
+            } => write!(f, "bad override `{spec}`: {}", e.message().trim_end()),
             Self::Invalid { field, reason } => write!(f, "invalid `{field}`: {reason}"),
         }
     }
@@ -86,6 +98,10 @@ impl std::error::Error for ScenarioError {
         match self {
             Self::Io { source, .. } => Some(source),
             Self::Parse { source, .. } => Some(source.as_ref()),
+            Self::BadOverride {
+                source: Some(source),
+                ..
+            } => Some(source.as_ref()),
             _ => None,
         }
     }

@@ -173,18 +173,16 @@ fn resolve_goal(
 
 /// Parses `section.field=value` (or `section=value`) into a one-key [`ScenarioInput`].
 pub(crate) fn override_input(spec: &str) -> Result<ScenarioInput, ScenarioError> {
-    let bad = |reason: String| ScenarioError::BadOverride {
+    let bad = |source: Option<toml::de::Error>| ScenarioError::BadOverride {
         spec: spec.to_owned(),
-        reason,
+        source: source.map(Box::new),
     };
-    let (key, raw) = spec
-        .split_once('=')
-        .ok_or_else(|| bad("expected key=value, e.g. task.knots=200".to_owned()))?;
+    let (key, raw) = spec.split_once('=').ok_or_else(|| bad(None))?;
     let (section, field) = check_key(key.trim())?;
-    let value = parse_value(raw.trim()).map_err(bad)?;
+    let value = parse_value(raw.trim()).map_err(|e| bad(Some(e)))?;
     toml::Value::Table(nest(section, field, value))
         .try_into()
-        .map_err(|err: toml::de::Error| bad(err.message().to_owned()))
+        .map_err(|err: toml::de::Error| bad(Some(err)))
 }
 
 /// Splits a dotted key and checks it against the key table.
@@ -210,11 +208,11 @@ fn check_key(key: &str) -> Result<(&str, Option<&str>), ScenarioError> {
 }
 
 /// A TOML value; a bare word such as `O3` (quotes eaten by the shell) is taken as a string.
-fn parse_value(raw: &str) -> Result<toml::Value, String> {
+fn parse_value(raw: &str) -> Result<toml::Value, toml::de::Error> {
     match toml::Value::deserialize(toml::de::ValueDeserializer::new(raw)) {
         Ok(value) => Ok(value),
         Err(_) if is_bare_word(raw) => Ok(toml::Value::String(raw.to_owned())),
-        Err(err) => Err(err.to_string()),
+        Err(err) => Err(err),
     }
 }
 

@@ -24,8 +24,11 @@ pub enum AnimationError {
     ToolShape(ToolShapeError),
     /// A rendering option is out of range (`--fps`, `--speed`, the frame size).
     Option { name: &'static str, reason: String },
-    /// The GIF encoder refused a frame.
-    Encode { path: PathBuf, reason: String },
+    /// The GIF encoder refused a frame (or could not write it).
+    Encode {
+        path: PathBuf,
+        source: gif::EncodingError,
+    },
 }
 
 impl AnimationError {
@@ -70,8 +73,8 @@ impl fmt::Display for AnimationError {
             } => write!(f, "{}: {reason}", path.display()),
             Self::Option { name, reason } => write!(f, "{name}: {reason}"),
             Self::ToolShape(e) => write!(f, "scenario: invalid `{}`: {e}", e.field()),
-            Self::Encode { path, reason } => {
-                write!(f, "{}: GIF encoding failed: {reason}", path.display())
+            Self::Encode { path, source } => {
+                write!(f, "{}: GIF encoding failed: {source}", path.display())
             }
         }
     }
@@ -82,6 +85,7 @@ impl std::error::Error for AnimationError {
         match self {
             Self::Io { source, .. } => Some(source),
             Self::ToolShape(source) => Some(source),
+            Self::Encode { source, .. } => Some(source),
             _ => None,
         }
     }

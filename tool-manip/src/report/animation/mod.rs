@@ -55,9 +55,11 @@ pub fn render_dir(
     let animation = Animation::build(&trace, options)?;
     let gif_path = out.join(GIF_NAME);
     let mut gif = Vec::new();
-    gif_out::encode_gif(&animation, &mut gif, progress).map_err(|e| AnimationError::Encode {
-        path: gif_path.clone(),
-        reason: e.to_string(),
+    gif_out::encode_gif(&animation, &mut gif, progress).map_err(|source| {
+        AnimationError::Encode {
+            path: gif_path.clone(),
+            source,
+        }
     })?;
     let title = format!("tool-manip replay of {}", dir.display());
     let page = html::html_page(&animation, &title);
