@@ -3,11 +3,12 @@
 //! Each row is declared once in the `declare_rows!` table below: its index constant, its
 //! diagnostic name, its bound kind, the variables its Jacobian row depends on and the
 //! lower-triangle entries its Hessian may have. Everything else is derived from that table at
-//! compile time: [`NR`], [`ROW_NAMES`], the full Jacobian pattern, [`NNZ_JAC_MAX`], the Hessian
-//! pattern [`HESSIAN_STRUCTURE`] (the union over the rows and the stage cost) and [`NNZ_HESS`],
-//! and the position of every entry, which `knot.rs` uses to write each value by name (an entry
-//! a row does not declare is a build error). A new row or a new dependency is one edit here
-//! plus its formula in `knot.rs`; the FD and pattern tests then check both.
+//! compile time: [`NR`], [`ROW_NAMES`], the full Jacobian pattern [`JAC_FULL`] and
+//! [`NNZ_JAC_MAX`], the Hessian pattern [`HESSIAN_STRUCTURE`] (the union over the rows and the
+//! stage cost) and [`NNZ_HESS`], and the position of every entry ([`jac_full_position`],
+//! [`hessian_position`]), which `knot.rs` uses to write each value by name: an entry a row does
+//! not declare is a build error. A new row or a new dependency is one edit here plus its
+//! formula in `knot.rs`; the FD and pattern tests then check both.
 
 use super::{F_AX, F_AY, F_N, F_T, NV, TH_G, TH_O, TH_T, U_X, U_Y};
 
@@ -151,7 +152,7 @@ pub const ROW_NAMES: [&str; NR] = row_names();
 pub const NNZ_JAC_MAX: usize = jacobian_count();
 
 /// All potential Jacobian entries (row, var), sorted by row then var.
-pub(crate) const JAC_FULL: [(usize, usize); NNZ_JAC_MAX] = jacobian_full();
+pub const JAC_FULL: [(usize, usize); NNZ_JAC_MAX] = jacobian_full();
 
 /// Lagrangian-Hessian entries per knot (lower triangle, the rows' and the cost's).
 pub const NNZ_HESS: usize = hessian_count();
@@ -164,9 +165,23 @@ pub const HESSIAN_STRUCTURE: [(usize, usize); NNZ_HESS] = hessian_structure();
 // unit test below checks the derived tables again at run time.
 const _: () = check_declarations();
 
-/// Position of Jacobian entry (row, var) in the full pattern. Panics (at compile time when
-/// used in a constant) if the row does not declare `var`.
-pub(crate) const fn jac_full_position(row: usize, var: usize) -> usize {
+/// Position of Jacobian entry (row, var) in the full pattern (all [`NNZ_JAC_MAX`] entries, E6's
+/// f_n included). Panics, at compile time when used in a constant, if the row does not
+/// declare `var`:
+///
+/// ```
+/// use tool_manip::mechanics::rows::jac_full_position;
+/// use tool_manip::mechanics::{F_N, ROW_E6};
+/// const E6_FN: usize = jac_full_position(ROW_E6, F_N);
+/// assert_eq!(E6_FN, 26);
+/// ```
+///
+/// ```compile_fail
+/// use tool_manip::mechanics::rows::jac_full_position;
+/// use tool_manip::mechanics::{F_N, ROW_E7};
+/// const E7_FN: usize = jac_full_position(ROW_E7, F_N); // E7 does not depend on f_n
+/// ```
+pub const fn jac_full_position(row: usize, var: usize) -> usize {
     let mut k = 0;
     let mut r = 0;
     while r < NR {
@@ -184,9 +199,9 @@ pub(crate) const fn jac_full_position(row: usize, var: usize) -> usize {
     panic!("Jacobian entry not declared in ROWS");
 }
 
-/// Position of Hessian entry (i, j), i ≥ j, in [`HESSIAN_STRUCTURE`]. Panics (at compile time
-/// when used in a constant) if no row and not the cost declares it.
-pub(crate) const fn hessian_position(i: usize, j: usize) -> usize {
+/// Position of Hessian entry (i, j), i ≥ j, in [`HESSIAN_STRUCTURE`]. Panics, at compile time
+/// when used in a constant, if neither a row nor the cost declares it.
+pub const fn hessian_position(i: usize, j: usize) -> usize {
     let mut k = 0;
     while k < NNZ_HESS {
         if HESSIAN_STRUCTURE[k].0 == i && HESSIAN_STRUCTURE[k].1 == j {

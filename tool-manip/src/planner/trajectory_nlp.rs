@@ -112,7 +112,7 @@ impl TrajectoryNlp {
     pub fn first_rate_row(&self) -> usize {
         self.horizon.layout().first_rate_row()
     }
-    /// Names row `i` as "<row name> at knot k".
+    /// Names row `i` as `"<row name> at knot k"`.
     pub fn row_name(&self, i: usize) -> String {
         self.horizon.row_name(i)
     }

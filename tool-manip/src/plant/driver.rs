@@ -124,9 +124,10 @@ pub struct Plant {
 pub fn initial_state(s: &Scenario, theta_g0_rad: f64, theta_s0_rad: f64) -> PlantState {
     let object = [s.object.pivot_m[0], s.object.pivot_m[1], 0.0];
     let b = to_world(object, [s.object.width_m, s.object.height_m]);
-    let theta_t = theta_g0_rad + theta_s0_rad + s.tool.gamma_rad;
+    let shape = s.tool_geometry();
+    let theta_t = theta_g0_rad + theta_s0_rad + shape.gamma_rad;
     let tool = [b[0], b[1], theta_t];
-    let grasp = to_world(tool, s.tool.grasp_m);
+    let grasp = to_world(tool, shape.grasp_m);
     let mut state = PlantState { q: [0.0; NQ] };
     state.set_block(GRIPPER, [grasp[0], grasp[1], theta_g0_rad]);
     state.set_block(TOOL, tool);
@@ -383,7 +384,8 @@ impl Plant {
 
 /// ξ of a state for scenario `s` (S′ in Σ_G, θ_S), without building a plant.
 pub fn grasp_pose(s: &Scenario, state: &PlantState) -> [f64; 3] {
-    relative_pose(s.tool.grasp_m, s.tool.gamma_rad, state)
+    let shape = s.tool_geometry();
+    relative_pose(shape.grasp_m, shape.gamma_rad, state)
 }
 
 fn contact_report(c: &Contact, f_n: f64, f_t: f64, dq: &[f64; NQ], tol: f64) -> ContactReport {

@@ -1,7 +1,7 @@
 //! Animated replay of a plan or a simulated trial (`tool-manip animate DIR`).
 //!
 //! * [`trace`] reads `sim.csv` + `summary.json` (or `plan.csv` + `plan.json`) strictly, via
-//!   [`csv`]: errors name the file and line;
+//!   `csv`: errors name the file and line;
 //! * [`events`]: disturbances, slip flags and the failure on one timeline;
 //! * [`scene`] turns the trace into display lists ([`shapes`]) placed by [`layout`]: the
 //!   bodies are the plant's own polygons ([`crate::plant::Polygon`]) at the recorded poses;
