@@ -1,7 +1,7 @@
 //! Animated replay of a plan or a simulated trial (`tool-manip animate DIR`).
 //!
 //! * [`trace`] reads `sim.csv` + `summary.json` (or `plan.csv` + `plan.json`) strictly, via
-//!   [`csv`]: errors name the file and line;
+//!   `csv`: errors name the file and line;
 //! * [`events`]: disturbances, slip flags and the failure on one timeline;
 //! * [`scene`] turns the trace into display lists ([`shapes`]) placed by [`layout`]: the
 //!   bodies are the plant's own polygons ([`crate::plant::Polygon`]) at the recorded poses;
@@ -55,9 +55,11 @@ pub fn render_dir(
     let animation = Animation::build(&trace, options)?;
     let gif_path = out.join(GIF_NAME);
     let mut gif = Vec::new();
-    gif_out::encode_gif(&animation, &mut gif, progress).map_err(|e| AnimationError::Encode {
-        path: gif_path.clone(),
-        reason: e.to_string(),
+    gif_out::encode_gif(&animation, &mut gif, progress).map_err(|source| {
+        AnimationError::Encode {
+            path: gif_path.clone(),
+            source,
+        }
     })?;
     let title = format!("tool-manip replay of {}", dir.display());
     let page = html::html_page(&animation, &title);
