@@ -210,8 +210,9 @@ pub enum Controller {
     /// re-planning every 0.5 s.
     Paper,
     /// This project's closed loop (the default): the paper's, with the MPC's grasp moment
-    /// bounded by ½ m_max (0.0445 N·m for P0; the offline plan unchanged). docs/table2.md
-    /// has what it wins and loses; the --mpc-* and --transient-* flags change it further.
+    /// bounded by ½ m_max (0.0445 N·m for P0) before the balance angle and by 0.002 N·m
+    /// past it (the offline plan unchanged). docs/table2.md has what it wins and loses; the
+    /// --mpc-* and --transient-* flags change it further.
     ClosedLoop,
     /// A diagnostic, not a controller: `closed-loop` fed the plant's true state (no sensor
     /// noise, no estimator), re-planning the moment that state moves. Whether a trial is
@@ -242,6 +243,10 @@ pub struct RobustArgs {
     /// grasp.moment_max_nm, 0 for P0). The offline plan is not changed.
     #[arg(long, value_name = "NM", allow_negative_numbers = true)]
     pub mpc_moment_max_nm: Option<f64>,
+    /// With a grasp moment bound: the bound of the knots past the balance angle (the
+    /// restoring phase), |m_G| ≤ this (N·m, > 0; default: the same bound everywhere).
+    #[arg(long, value_name = "NM", allow_negative_numbers = true)]
+    pub mpc_restoring_moment_max_nm: Option<f64>,
     /// Gate MPC updates on a tactile transient: a θ_S change above DEG degrees within
     /// --transient-window-s holds the last command until θ_S has settled (0 = gate off).
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
@@ -337,8 +342,9 @@ pub struct Table2Args {
     /// three).
     #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
     pub controllers: Vec<Controller>,
-    /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150, nominal (the
-    /// randomised plant with no disturbance) (default: all).
+    /// Rows to run, comma-separated: d1-5, d1-10, d1-15, d2-40, d2-150 (the knock on the
+    /// tool), nominal (the randomised plant with no disturbance), d2obj-40, d2obj-150 (the
+    /// push on the object) (default: all).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub cells: Vec<String>,
     /// A wall-clock budget of each MPC solve in ms, for real-time use (default: none).

@@ -24,6 +24,7 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.mpc_horizon_knots.is_some()
         || a.mpc_friction_margin.is_some()
         || a.mpc_moment_max_nm.is_some()
+        || a.mpc_restoring_moment_max_nm.is_some()
         || a.transient_gate_deg.is_some()
         || a.transient_window_s.is_some()
         || a.transient_settle_s.is_some()
@@ -100,6 +101,15 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
             return Err(invalid("--mpc-moment-max-nm", m, "must be finite and ≥ 0"));
         }
         o.mpc.moment_max_nm = Some(m);
+        // The preset's restoring-phase bound never exceeds a bound the user lowers.
+        o.mpc.restoring_moment_max_nm = o
+            .mpc
+            .restoring_moment_max_nm
+            .map(|r| r.min(m))
+            .filter(|&r| r > 0.0);
+    }
+    if let Some(m) = a.mpc_restoring_moment_max_nm {
+        o.mpc.restoring_moment_max_nm = Some(m);
     }
     if let Some(deg) = a.transient_gate_deg {
         if !(deg.is_finite() && deg >= 0.0) {

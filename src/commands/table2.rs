@@ -298,7 +298,7 @@ fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliErr
     Ok(out)
 }
 
-/// The rows of `--cells` (default: all six), as indices into `cells`.
+/// The rows of `--cells` (default: all of them), as indices into `cells`.
 fn table2_cells(args: &Table2Args) -> Result<Vec<usize>, CliError> {
     if args.cells.is_empty() {
         return Ok((0..CELL_NAMES.len()).collect());

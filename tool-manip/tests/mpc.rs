@@ -514,3 +514,45 @@ fn a_budget_stopped_solve_is_continued_warm_by_the_next_step() {
         );
     }
 }
+
+/// The restoring-phase bound: knots whose reference is past the balance angle atan(ŵ/ĥ)
+/// get |m_G| ≤ restoring_moment_max_nm, the others moment_max_nm; without a tipping bound
+/// it is refused, naming the field.
+#[test]
+fn restoring_moment_bound_applies_past_the_balance_angle_only() {
+    let s = Scenario::p0();
+    let options = MpcOptions {
+        horizon_knots: 10,
+        moment_max_nm: Some(0.04),
+        restoring_moment_max_nm: Some(0.002),
+        ..MpcOptions::default()
+    };
+    let mut nlp = MpcNlp::new(&s, &options).unwrap();
+    let mut rng = Rng::new(3);
+    let mut p = random_parameters(&mut rng, 10);
+    p.measurement.size_m = [0.1, 0.15];
+    let balance = (0.1f64 / 0.15).atan();
+    p.reference_theta_o_rad = (0..10).map(|k| balance + 0.1 * (k as f64 - 4.5)).collect();
+    nlp.set_parameters(&p).unwrap();
+    let (lo, up) = nlp.row_bounds();
+    for k in 0..10 {
+        let row = NR * k + tool_manip::mechanics::ROW_E6;
+        let m = if p.reference_theta_o_rad[k] > balance {
+            0.002
+        } else {
+            0.04
+        };
+        assert_eq!((lo[row], up[row]), (-m, m), "knot {k}");
+    }
+    let bad = MpcOptions {
+        moment_max_nm: None,
+        ..options.clone()
+    };
+    let e = MpcNlp::new(&s, &bad).err().unwrap().to_string();
+    assert!(e.contains("restoring_moment_max_nm"), "{e}");
+    let too_big = MpcOptions {
+        restoring_moment_max_nm: Some(0.05),
+        ..options
+    };
+    assert!(MpcNlp::new(&s, &too_big).is_err());
+}

@@ -21,9 +21,9 @@ pub use journal::{read_journal, Journal, JournalContents, JournalError, JournalH
 pub use parallel::parallel_map;
 pub use shard::{Shard, ShardError, MAX_SHARDS};
 pub use table2::{
-    assemble_table2, cells, d2_knock_trial, run_table2, run_table2_jobs, table2_job_label,
-    table2_markdown, trial_config, Cell, CellResult, Table2, Table2Config, Table2Controller,
-    Table2Error, Table2Header, TrialOutcome, CELL_NAMES,
+    assemble_table2, cells, d2_knock_trial, object_push_spec, run_table2, run_table2_jobs,
+    table2_job_label, table2_markdown, trial_config, Cell, CellResult, Table2, Table2Config,
+    Table2Controller, Table2Error, Table2Header, TrialOutcome, CELL_NAMES, D2_OBJECT_PUSH_N,
 };
 pub use trial::{
     check_closed_loop, run_closed_loop, run_controller, trial_seeds, ControllerKind,

@@ -47,7 +47,30 @@ pub fn cells(d2_knock_n: [f64; 2]) -> Vec<Cell> {
         label: "randomised plant only".to_owned(),
         disturbances: Vec::new(),
     };
-    d1.into_iter().chain(d2).chain([nominal]).collect()
+    let d2_object = D2_OBJECT_PUSH_N.map(|(t, f)| Cell {
+        group: "Disturbance 2 on the object",
+        label: format!("push at B at t = {t} s"),
+        disturbances: vec![object_push_spec(t, f)],
+    });
+    d1.into_iter()
+        .chain(d2)
+        .chain([nominal])
+        .chain(d2_object)
+        .collect()
+}
+
+/// Disturbance 2 as the paper states it, on the object: a 0.5 s push at B in the tipping
+/// direction (−x, away from the tool), (time, peak force): the smallest push in 0.05 N
+/// steps whose nominal open-loop run fails, by the rule of the tool knock (checked by
+/// `tests/d2_object.rs`; `scripts/d2obj-sweep` has the sweep over points and directions).
+/// At 40 s it separates tool and box for the 0.5 s of the push (contact lost, for every
+/// controller including the oracle); at 150 s it slips the grasp by 5° and the open loop
+/// ends 6° past the goal.
+pub const D2_OBJECT_PUSH_N: [(f64, f64); 2] = [(40.0, 0.95), (150.0, 1.05)];
+
+/// The spec of the Disturbance 2 push on the object at `time_s` with peak `force_n`.
+pub fn object_push_spec(time_s: f64, force_n: f64) -> String {
+    format!("push:object:t={time_s}:F={force_n:.2}:T=0.5:dir=180:at=B")
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -181,7 +204,7 @@ pub struct Table2Config {
     pub workers: usize,
     /// The columns, in order (the CLI default: open loop, paper, closed loop).
     pub controllers: Vec<Table2Controller>,
-    /// Indices into [`cells`] of the rows to run (default: all six).
+    /// Indices into [`cells`] of the rows to run (default: all of them).
     pub cells: Vec<usize>,
 }
 
@@ -256,7 +279,16 @@ impl Table2Controller {
 }
 
 /// Row names accepted by `--cells`, in the order of [`cells`].
-pub const CELL_NAMES: [&str; 6] = ["d1-5", "d1-10", "d1-15", "d2-40", "d2-150", "nominal"];
+pub const CELL_NAMES: [&str; 8] = [
+    "d1-5",
+    "d1-10",
+    "d1-15",
+    "d2-40",
+    "d2-150",
+    "nominal",
+    "d2obj-40",
+    "d2obj-150",
+];
 
 /// One trial's outcome; `None` when `stop` ended it before it finished.
 fn trial(

@@ -6,7 +6,7 @@
 
 use ipopt::{EvalError, Nlp, Sparsity};
 
-use crate::mechanics::{KnotModel, NR, NV, TH_O, U_X, U_Y};
+use crate::mechanics::{KnotModel, NR, NV, ROW_E6, TH_O, U_X, U_Y};
 
 use super::cost::{CostParts, StageCost};
 use super::layout::{HorizonLayout, RATE_ROWS, RATE_VARS, SLACK_PAIRS};
@@ -158,6 +158,21 @@ impl HorizonNlp {
         self.model = model;
         self.fill_row_bounds(start_rad, first_rate_scale);
         true
+    }
+
+    /// Sets the E6 rows of knot `k` to [−m_k, m_k] with m_k = `moment_max_nm(k)` (> 0 where
+    /// the built bound is > 0, so a ranged row stays ranged), until the next
+    /// [`Self::set_model`].
+    pub fn set_knot_moment_bounds(&mut self, moment_max_nm: impl Fn(usize) -> f64) {
+        if self.moment_max_nm <= 0.0 {
+            return;
+        }
+        for k in 0..self.layout.knots {
+            let m = moment_max_nm(k);
+            let row = NR * k + ROW_E6;
+            self.g_l[row] = -m;
+            self.g_u[row] = m;
+        }
     }
 
     /// Knot rows from the model; rate rows ±Δ around 0, the elastic one around `start_rad`.

@@ -44,6 +44,8 @@ pub struct MpcNlp {
     nominal: ModelParams,
     /// Scale of Δ in the first (elastic) rate rows; 1 = the MPC's rate bounds.
     first_rate_scale: f64,
+    /// [`MpcOptions::restoring_moment_max_nm`].
+    restoring_moment_max_nm: Option<f64>,
 }
 
 crate::forward_horizon_nlp!(MpcNlp, horizon);
@@ -88,6 +90,7 @@ impl MpcNlp {
             horizon,
             nominal,
             first_rate_scale: 1.0,
+            restoring_moment_max_nm: options.restoring_moment_max_nm,
         })
     }
 
@@ -156,6 +159,18 @@ impl MpcNlp {
         self.horizon
             .targets_mut()
             .copy_from_slice(&p.reference_theta_o_rad);
+        if let Some(restoring) = self.restoring_moment_max_nm {
+            let balance_rad = (m.size_m[0] / m.size_m[1]).atan();
+            let tipping = self.horizon.moment_max_nm();
+            let targets = &p.reference_theta_o_rad;
+            self.horizon.set_knot_moment_bounds(|k| {
+                if targets[k] > balance_rad {
+                    restoring
+                } else {
+                    tipping
+                }
+            });
+        }
         Ok(())
     }
 

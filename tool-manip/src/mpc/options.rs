@@ -47,6 +47,12 @@ pub struct MpcOptions {
     /// `grasp.moment_max_nm` for the MPC only (the offline plan keeps the scenario's);
     /// `None` = the scenario's value (0 for P0, the paper's zero-moment grasp).
     pub moment_max_nm: Option<f64>,
+    /// With `moment_max_nm`: the bound of the knots whose reference θ̄_O is past the
+    /// balance angle atan(ŵ/ĥ) (the restoring phase, where the tool holds the box back):
+    /// `None` = the same bound everywhere. The bounded moment helps while the tool tips the
+    /// box and hurts once it holds it back (docs/table2.md); > 0, so the E6 rows stay
+    /// ranged (an equality would change Ipopt's structure whenever the phase boundary moves).
+    pub restoring_moment_max_nm: Option<f64>,
     pub solver: MpcSolverOptions,
 }
 
@@ -63,6 +69,7 @@ impl Default for MpcOptions {
             warm_start: true,
             friction_margin: 0.0,
             moment_max_nm: None,
+            restoring_moment_max_nm: None,
             solver: MpcSolverOptions::default(),
         }
     }
@@ -102,6 +109,20 @@ impl MpcOptions {
                 return Err(MpcError::invalid(
                     "moment_max_nm",
                     format!("{m} must be finite and ≥ 0"),
+                ));
+            }
+        }
+        if let Some(m) = self.restoring_moment_max_nm {
+            let Some(bound) = self.moment_max_nm else {
+                return Err(MpcError::invalid(
+                    "restoring_moment_max_nm",
+                    "needs moment_max_nm (the bound of the tipping phase)",
+                ));
+            };
+            if !(m.is_finite() && m > 0.0 && m <= bound) {
+                return Err(MpcError::invalid(
+                    "restoring_moment_max_nm",
+                    format!("{m} must be in (0, moment_max_nm = {bound}]"),
                 ));
             }
         }

@@ -177,15 +177,18 @@ impl ClosedLoopOptions {
 
     /// This project's closed loop (`--controller closed-loop`, the CLI's default closed
     /// loop): the MPC may use a bounded grasp moment |m_G| ≤ ½ m_max (MODEL.md §2.13's
-    /// suggested margin; m_max = 2 μ_C F_N r̄ of the nominal grasp, 0.089 N·m for P0),
+    /// suggested margin; m_max = 2 μ_C F_N r̄ of the nominal grasp, 0.089 N·m for P0) on the
+    /// knots before the balance angle, and almost none (|m_G| ≤ 0.002 N·m) past it, where
+    /// the tool holds the box back and a moment budget there lowers the normal force at B;
     /// everything else as the paper. The offline plan is unchanged. Chosen from the
-    /// Disturbance 2 screen in docs/table2.md, which also says where it hurts.
+    /// Disturbance 2 screens in docs/table2.md.
     pub fn recommended() -> Self {
         let grasp = crate::plant::PlantConfig::default();
         let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
         Self {
             mpc: MpcOptions {
                 moment_max_nm: Some(RECOMMENDED_MOMENT_FRACTION * m_max),
+                restoring_moment_max_nm: Some(RECOMMENDED_RESTORING_MOMENT_NM),
                 ..MpcOptions::default()
             },
             ..Self::default()
@@ -206,6 +209,9 @@ impl ClosedLoopOptions {
         }
         if let Some(b) = m.moment_max_nm {
             parts.push(format!("MPC grasp moment bound {b} N·m"));
+        }
+        if let Some(b) = m.restoring_moment_max_nm {
+            parts.push(format!("{b} N·m past the balance angle"));
         }
         if let Some(g) = &self.transient_gate {
             parts.push(format!(
@@ -268,6 +274,9 @@ impl ClosedLoopOptions {
         Ok(())
     }
 }
+
+/// The recommended closed loop's MPC grasp-moment bound past the balance angle (N·m).
+pub const RECOMMENDED_RESTORING_MOMENT_NM: f64 = 0.002;
 
 /// The recommended closed loop's MPC grasp-moment bound as a fraction of the nominal m_max.
 pub const RECOMMENDED_MOMENT_FRACTION: f64 = 0.5;

@@ -4,7 +4,7 @@
 //! - `push:object:t=40:F=1.5[:T=0.5][:dir=0][:at=0.05,0.075]`: a force on the
 //!   object, F(t) = F sin²(π(t − t_d)/T) on [t_d, t_d + T], along the world
 //!   direction `dir` (degrees, 0 = +x: restoring; negative F pushes the other
-//!   way), applied at `at` in Σ_O (default: the COM);
+//!   way), applied at `at` in Σ_O (default: the COM; `at=B`: the corner the tool pushes);
 //! - `knock:tool:t=40:F=-1.0[:T=0.5][:at=0.05]`: the same profile on the tool,
 //!   along the tip-plane tangent x_T (⟂ to the push), `at` metres behind the
 //!   tip along the tool axis (default 0.05 m).
@@ -247,8 +247,12 @@ fn default_point(body: Body, s: &Scenario) -> [f64; 2] {
     }
 }
 
-/// The application point: on the tool's axis between tip and end, or on or inside the box.
+/// The application point: on the tool's axis between tip and end, or on or inside the box
+/// (`B` = the pushed corner (w, h)).
 fn point(value: &str, body: Body, s: &Scenario) -> Result<[f64; 2], String> {
+    if body == Body::Object && value == "B" {
+        return Ok([s.object.width_m, s.object.height_m]);
+    }
     let nums: Result<Vec<f64>, _> = value.split(',').map(str::parse::<f64>).collect();
     let nums = nums.map_err(|_| "`at` needs numbers".to_owned())?;
     let (w, h, length) = (s.object.width_m, s.object.height_m, s.tool.length_m);

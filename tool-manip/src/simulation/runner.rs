@@ -11,7 +11,7 @@ use crate::planar::rotate;
 use crate::planner::Plan;
 use crate::plant::{
     initial_state, Body, ContactMode, ContactPair, ExternalForce, FailureKind, FailureMonitor,
-    Plant, PlantConfig, PlantState, StepReport, GRIPPER, OBJECT, TOOL,
+    Plant, PlantConfig, PlantError, PlantState, StepReport, GRIPPER, OBJECT, TOOL,
 };
 use crate::scenario::Scenario;
 use crate::sensors::{
@@ -241,18 +241,11 @@ pub enum TrialError {
     /// The closed loop's options or controller were refused (the field is named).
     ClosedLoop(super::closed_loop::ClosedLoopError),
     /// A value of the trial or the plan outside its limits, found before the run starts.
-    Invalid {
-        what: &'static str,
-        reason: String,
-    },
-    Plant {
-        time_s: f64,
-        message: String,
-    },
+    Invalid { what: &'static str, reason: String },
+    /// The plant's step failed (its solver); the plant's error is the source.
+    Plant { time_s: f64, source: PlantError },
     /// The trial's stop token was set; it had simulated up to `time_s`.
-    Stopped {
-        time_s: f64,
-    },
+    Stopped { time_s: f64 },
 }
 
 impl std::fmt::Display for TrialError {
@@ -262,8 +255,8 @@ impl std::fmt::Display for TrialError {
             TrialError::Disturbance(e) => write!(f, "trial setup: {e}"),
             TrialError::ClosedLoop(e) => write!(f, "trial setup: {e}"),
             TrialError::Invalid { what, reason } => write!(f, "invalid {what}: {reason}"),
-            TrialError::Plant { time_s, message } => {
-                write!(f, "plant failed at t = {time_s:.2} s: {message}")
+            TrialError::Plant { time_s, source } => {
+                write!(f, "plant failed at t = {time_s:.2} s: {source}")
             }
             TrialError::Stopped { time_s } => write!(f, "stopped at t = {time_s:.2} s"),
         }
@@ -276,6 +269,7 @@ impl std::error::Error for TrialError {
             TrialError::Setup(e) => Some(e.as_ref()),
             TrialError::Disturbance(e) => Some(e),
             TrialError::ClosedLoop(e) => Some(e),
+            TrialError::Plant { source, .. } => Some(source),
             _ => None,
         }
     }
@@ -443,10 +437,7 @@ pub fn run_trial<'a>(
         let solve = controller.last_solve();
         let report = plant
             .step(&command, &external)
-            .map_err(|e| TrialError::Plant {
-                time_s: t,
-                message: e.to_string(),
-            })?;
+            .map_err(|source| TrialError::Plant { time_s: t, source })?;
         reduced += report.solver_reduced_accuracy as usize;
         let t_end = report.time_s;
         let failure = monitor.observe(&report, reference.theta_o_rad(t_end), goal);
