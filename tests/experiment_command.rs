@@ -19,8 +19,8 @@ fn table2_with_two_trials_writes_json_and_markdown() {
     let results = json["results"].as_array().unwrap();
     assert_eq!(
         results.len(),
-        18,
-        "5 disturbances and the nominal row × open loop, paper, closed loop"
+        24,
+        "7 disturbances and the nominal row × open loop, paper, closed loop"
     );
     for r in results {
         assert_eq!(r["trials"], 2);
@@ -42,7 +42,7 @@ fn table2_with_two_trials_writes_json_and_markdown() {
         md.lines()
             .filter(|l| l.starts_with("| Disturbance"))
             .count(),
-        5,
+        7,
         "{md}"
     );
     // The nominal row: the randomised plant alone, which every controller must win.
