@@ -511,13 +511,15 @@ pub fn table2_markdown(t: &Table2) -> String {
         out.push('\n');
     }
     out.push_str(&format!(
-        "\n{} seeded, parameter-randomised trials per cell (seeds {}..{}); success = no failure flag and |θ_O(T) − θ_O,g| < 5°; [a, b] = Wilson 95 % interval. Disturbance 2 = knock on the tool for 0.5 s, 5 cm behind the tip: {:.2} N at 40 s, {:.2} N at 150 s (calibrated: the smallest knock whose nominal open-loop run slips the grasp by more than 2°).\n",
+        "\n{} seeded, parameter-randomised trials per cell (seeds {}..{}); success = no failure flag and |θ_O(T) − θ_O,g| < 5°; [a, b] = Wilson 95 % interval. Disturbance 2 = knock on the tool for 0.5 s, 5 cm behind the tip: {:.2} N at 40 s, {:.2} N at 150 s (calibrated: the smallest knock whose nominal open-loop run slips the grasp by more than 2°). Disturbance 2 on the object = a 0.5 s push at B away from the tool: {:.2} N at 40 s, {:.2} N at 150 s (the smallest pushes, in 0.05 N steps, that fail the nominal open loop).\n",
         t.trials_per_cell,
         t.base_seed,
         t.base_seed
             .saturating_add((t.trials_per_cell as u64).saturating_sub(1)),
         t.d2_knock_n[0],
-        t.d2_knock_n[1]
+        t.d2_knock_n[1],
+        D2_OBJECT_PUSH_N[0].1,
+        D2_OBJECT_PUSH_N[1].1
     ));
     for (name, options) in t.controllers.iter().zip(&t.closed_loop_options) {
         if let Some(o) = options {
