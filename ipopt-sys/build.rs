@@ -56,7 +56,7 @@ fn compile_shim(include_dirs: &[PathBuf]) {
 fn generate_bindings(include_dirs: &[PathBuf]) {
     let mut builder = bindgen::Builder::default()
         .header("shim/tm_ipopt_shim.h")
-        .allowlist_function("tm_(app|mumps)_.*")
+        .allowlist_function("tm_(app|mumps|kkt)_.*")
         .allowlist_type("Tm.*")
         .allowlist_type("(Eval_.*_CB|Intermediate_CB|Number|Index|Int|Bool)")
         .allowlist_function("(CreateIpoptProblem|FreeIpoptProblem|IpoptSolve)")

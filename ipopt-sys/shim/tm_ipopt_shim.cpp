@@ -375,14 +375,53 @@ void reset_ordering_seed() {
   if (reset != NULL) reset();
 }
 
+// KKT dump (TM_KKT_DUMP=DIR): each numeric factorisation MUMPS receives is
+// written to DIR/kkt-NNNN.txt with MUMPS's verdict and the first right-hand
+// side solved with it, for the fixtures of the native KKT solver. Format:
+//   n nz info1 negevals
+//   nz lines "row col value" (1-based, as Ipopt passes them, duplicates kept)
+//   "rhs" then n values, "sol" then n values (absent if no solve followed)
+FILE* g_dump_pending = NULL;  // factorisation written, waiting for its rhs
+long g_dump_count = 0;
+
+const char* dump_dir() {
+  static const char* dir = getenv("TM_KKT_DUMP");
+  return (dir != NULL && dir[0] != '\0') ? dir : NULL;
+}
+
+void dump_factorization(const DMUMPS_STRUC_C* id) {
+  const char* dir = dump_dir();
+  if (dir == NULL) return;
+  if (g_dump_pending != NULL) fclose(g_dump_pending);
+  char path[4096];
+  snprintf(path, sizeof path, "%s/kkt-%04ld.txt", dir, g_dump_count++);
+  FILE* f = fopen(path, "w");
+  g_dump_pending = f;
+  if (f == NULL) return;
+  fprintf(f, "%d %d %d %d\n", id->n, id->nz, id->info[0], id->infog[11]);
+  for (MUMPS_INT k = 0; k < id->nz; ++k)
+    fprintf(f, "%d %d %.17g\n", id->irn[k], id->jcn[k], id->a[k]);
+}
+
+void dump_vector(const char* label, const double* v, MUMPS_INT n) {
+  if (g_dump_pending == NULL) return;
+  fprintf(g_dump_pending, "%s\n", label);
+  for (MUMPS_INT i = 0; i < n; ++i) fprintf(g_dump_pending, "%.17g\n", v[i]);
+}
+
+void dump_finish() {
+  if (g_dump_pending == NULL) return;
+  fclose(g_dump_pending);
+  g_dump_pending = NULL;
+}
+
 bool reusable(const DMUMPS_STRUC_C* id) {
   return g_reuse_enabled && id->job == 1 && id->icntl[5] == 0 && id->irn != NULL &&
          id->jcn != NULL && (id->nz > 0 || id->nnz > 0);
 }
 
-}  // namespace
-
-extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
+// MUMPS itself, with the analysis reuse, seeding, timing and dump.
+void mumps_call(DMUMPS_STRUC_C* id) {
   DmumpsFn real = real_dmumps();
   if (real == NULL) return;  // cannot happen: libipopt links libdmumps
   uint64_t key = 0;
@@ -399,15 +438,231 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
   const MUMPS_INT job = id->job;
   if (job != 2 && job != 3) forget(id);  // init, end, or an analysis about to run
   if (job == 1 || job == 4 || job == 6) reset_ordering_seed();
+  const bool dumping = dump_dir() != NULL;
+  if (dumping && job == 3) dump_vector("rhs", id->rhs, id->n);
   const double started = monotonic_s();
   real(id);
   account(job, monotonic_s() - started);
+  if (dumping && job == 2) dump_factorization(id);
+  if (dumping && job == 3) {
+    dump_vector("sol", id->rhs, id->n);
+    dump_finish();
+  }
   if (job == 1) {
     if (key != 0 && id->info[0] >= 0) {
       AnalysisRecord rec = {id, key};
       g_analysed.push_back(rec);
     }
   }
+}
+
+
+// ---------------------------------------------------------------------------
+// Native KKT solver (tm_kkt_use). Per MUMPS instance: the native analysis of
+// the current structure, whether MUMPS's own analysis is current (it is run
+// lazily, only when a factorisation falls back), and who owns the current
+// factors. Ipopt 3.11's MUMPS interface reads INFO(1), INFOG(1) and INFOG(12)
+// (negative pivots) after job 2, INFO(1) after jobs 1 and 3; those are set.
+struct NativeState {
+  DMUMPS_STRUC_C* id;
+  void* handle;
+  uint64_t key;
+  bool mumps_current;
+  bool native_factors;
+  int negevals;
+  double pivtol;
+  std::vector<double> rhs;
+  void (*release_fn)(void*);
+};
+
+bool g_have_backend = false;
+TmKktBackend g_backend;
+std::vector<NativeState*> g_native;
+long g_kkt_analyses = 0, g_kkt_reused = 0, g_kkt_factorizations = 0, g_kkt_solves = 0;
+long g_kkt_fb_pivot = 0, g_kkt_fb_refinement = 0, g_kkt_fb_quality = 0, g_kkt_mismatch = 0;
+double g_kkt_analysis_s = 0.0, g_kkt_factorization_s = 0.0, g_kkt_solve_s = 0.0;
+
+NativeState* find_native(DMUMPS_STRUC_C* id) {
+  for (size_t i = 0; i < g_native.size(); ++i)
+    if (g_native[i]->id == id) return g_native[i];
+  return NULL;
+}
+
+NativeState* native_for(DMUMPS_STRUC_C* id) {
+  NativeState* st = find_native(id);
+  if (st != NULL) return st;
+  st = new NativeState();
+  st->id = id;
+  st->handle = NULL;
+  st->key = 0;
+  st->mumps_current = false;
+  st->native_factors = false;
+  st->negevals = 0;
+  st->pivtol = 0.0;
+  st->release_fn = NULL;
+  g_native.push_back(st);
+  return st;
+}
+
+// Frees the native analysis; its release function is the one that made it.
+void drop_native_analysis(NativeState* st) {
+  if (st->handle != NULL && st->release_fn != NULL) st->release_fn(st->handle);
+  st->handle = NULL;
+  st->native_factors = false;
+}
+
+void erase_native(DMUMPS_STRUC_C* id) {
+  for (size_t i = 0; i < g_native.size(); ++i) {
+    if (g_native[i]->id == id) {
+      drop_native_analysis(g_native[i]);
+      delete g_native[i];
+      g_native[i] = g_native.back();
+      g_native.pop_back();
+      return;
+    }
+  }
+}
+
+bool native_eligible(const DMUMPS_STRUC_C* id) {
+  return g_have_backend && id->sym == 2 && id->icntl[23] == 0 && id->n > 0 && id->nz > 0 &&
+         id->irn != NULL && id->jcn != NULL && id->a != NULL;
+}
+
+void report_ok(DMUMPS_STRUC_C* id) {
+  id->info[0] = 0;
+  id->infog[0] = 0;
+}
+
+// Runs one MUMPS job on id, leaving id->job as it was.
+void mumps_job(DMUMPS_STRUC_C* id, MUMPS_INT job) {
+  const MUMPS_INT saved = id->job;
+  id->job = job;
+  mumps_call(id);
+  id->job = saved;
+}
+
+// MUMPS's analysis of the current structure, if it has not run yet; false
+// (INFO(1) set by MUMPS) if it failed.
+bool ensure_mumps_analysis(NativeState* st) {
+  if (st->mumps_current) return true;
+  mumps_job(st->id, 1);
+  st->mumps_current = st->id->info[0] >= 0;
+  return st->mumps_current;
+}
+
+bool native_analyse(DMUMPS_STRUC_C* id) {
+  const uint64_t key = analysis_key(id);
+  NativeState* st = native_for(id);
+  st->native_factors = false;
+  if (st->handle != NULL && st->key == key) {
+    ++g_kkt_reused;
+    report_ok(id);
+    return true;
+  }
+  drop_native_analysis(st);
+  st->mumps_current = false;
+  const double started = monotonic_s();
+  st->handle = g_backend.analyse(id->n, id->nz, id->irn, id->jcn, id->a);
+  g_kkt_analysis_s += monotonic_s() - started;
+  if (st->handle == NULL) return false;
+  ++g_kkt_analyses;
+  st->release_fn = g_backend.release;
+  st->key = key;
+  st->pivtol = id->cntl[0];
+  st->rhs.assign(static_cast<size_t>(id->n), 0.0);
+  report_ok(id);
+  return true;
+}
+
+void native_factor(NativeState* st) {
+  DMUMPS_STRUC_C* id = st->id;
+  st->native_factors = false;
+  if (id->cntl[0] > st->pivtol) {
+    ++g_kkt_fb_quality;  // Ipopt asked for more accuracy: MUMPS's pivoting
+  } else {
+    int neg = 0;
+    const double started = monotonic_s();
+    const int code = g_backend.factor(st->handle, id->nz, id->a, &neg);
+    g_kkt_factorization_s += monotonic_s() - started;
+    if (code == 0) {
+      ++g_kkt_factorizations;
+      st->native_factors = true;
+      st->negevals = neg;
+      report_ok(id);
+      id->infog[11] = neg;
+      return;
+    }
+    ++g_kkt_fb_pivot;
+  }
+  if (!ensure_mumps_analysis(st)) return;
+  mumps_call(id);
+}
+
+void native_solve(NativeState* st) {
+  DMUMPS_STRUC_C* id = st->id;
+  const size_t n = static_cast<size_t>(id->n);
+  std::memcpy(&st->rhs[0], id->rhs, n * sizeof(double));
+  const double started = monotonic_s();
+  const int code = g_backend.solve(st->handle, id->rhs);
+  g_kkt_solve_s += monotonic_s() - started;
+  ++g_kkt_solves;
+  if (code == 0) {
+    report_ok(id);
+    return;
+  }
+  // Refinement did not converge: MUMPS factorises this matrix and solves the
+  // original right-hand side; so does every later solve with these factors.
+  ++g_kkt_fb_refinement;
+  std::memcpy(id->rhs, &st->rhs[0], n * sizeof(double));
+  st->native_factors = false;
+  if (!ensure_mumps_analysis(st)) return;
+  mumps_job(id, 2);
+  if (id->info[0] < 0) return;
+  if (id->infog[11] != st->negevals) ++g_kkt_mismatch;
+  mumps_call(id);
+}
+
+}  // namespace
+
+extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
+  NativeState* st = find_native(id);
+  switch (id->job) {
+    case 1:
+      if (native_eligible(id) && native_analyse(id)) return;
+      if (st != NULL) drop_native_analysis(st);
+      mumps_call(id);
+      if (st != NULL) st->mumps_current = id->info[0] >= 0;
+      return;
+    case 2:
+      if (st != NULL && st->handle != NULL) {
+        if (native_eligible(id)) {
+          native_factor(st);
+        } else if (ensure_mumps_analysis(st)) {
+          st->native_factors = false;
+          mumps_call(id);
+        }
+        return;
+      }
+      break;
+    case 3:
+      if (st != NULL && st->native_factors) {
+        native_solve(st);
+        return;
+      }
+      break;
+    case -2:
+      erase_native(id);
+      break;
+    default:
+      break;
+  }
+  mumps_call(id);
+}
+
+extern "C" void tm_kkt_use(const TmKktBackend* backend) {
+  g_have_backend = backend != NULL && backend->analyse != NULL && backend->factor != NULL &&
+                   backend->solve != NULL && backend->release != NULL;
+  if (g_have_backend) g_backend = *backend;
 }
 
 extern "C" void tm_mumps_analysis_reuse(Bool enable) { g_reuse_enabled = enable != 0; }
@@ -509,6 +764,11 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
     const long factorizations_before = g_factorizations, solves_before = g_solves;
     const double analysis_before = g_analysis_s, factorization_before = g_factorization_s,
                  solve_before = g_solve_s;
+    const long kkt_before[8] = {g_kkt_analyses, g_kkt_reused, g_kkt_factorizations,
+                                g_kkt_solves, g_kkt_fb_pivot, g_kkt_fb_refinement,
+                                g_kkt_fb_quality, g_kkt_mismatch};
+    const double kkt_time_before[3] = {g_kkt_analysis_s, g_kkt_factorization_s,
+                                       g_kkt_solve_s};
     SmartPtr<TNLP> tnlp = GetRawPtr(app->tnlp);
     if (reoptimize) {
       app->app->Options()->SetStringValue("warm_start_same_structure", "yes");
@@ -526,6 +786,17 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
     out->t_mumps_analysis_s = g_analysis_s - analysis_before;
     out->t_mumps_factorization_s = g_factorization_s - factorization_before;
     out->t_mumps_solve_s = g_solve_s - solve_before;
+    out->kkt_analyses = static_cast<Int>(g_kkt_analyses - kkt_before[0]);
+    out->kkt_analyses_reused = static_cast<Int>(g_kkt_reused - kkt_before[1]);
+    out->kkt_factorizations = static_cast<Int>(g_kkt_factorizations - kkt_before[2]);
+    out->kkt_solves = static_cast<Int>(g_kkt_solves - kkt_before[3]);
+    out->kkt_fallback_pivot = static_cast<Int>(g_kkt_fb_pivot - kkt_before[4]);
+    out->kkt_fallback_refinement = static_cast<Int>(g_kkt_fb_refinement - kkt_before[5]);
+    out->kkt_fallback_quality = static_cast<Int>(g_kkt_fb_quality - kkt_before[6]);
+    out->kkt_inertia_mismatch = static_cast<Int>(g_kkt_mismatch - kkt_before[7]);
+    out->t_kkt_analysis_s = g_kkt_analysis_s - kkt_time_before[0];
+    out->t_kkt_factorization_s = g_kkt_factorization_s - kkt_time_before[1];
+    out->t_kkt_solve_s = g_kkt_solve_s - kkt_time_before[2];
     out->status = static_cast<Int>(status);
     app->tnlp->problem = NULL;
     app->tnlp->out = NULL;

@@ -85,6 +85,20 @@ typedef struct TmSolveOutput {
   Number t_mumps_analysis_s;
   Number t_mumps_factorization_s;
   Number t_mumps_solve_s;
+  /* Native KKT solver (tm_kkt_use): calls answered by it, reused analyses,
+   * and the factorisations handed to MUMPS instead, by reason. */
+  Int kkt_analyses;
+  Int kkt_analyses_reused;
+  Int kkt_factorizations;
+  Int kkt_solves;
+  Int kkt_fallback_pivot;      /* a pivot lost to cancellation (or not finite) */
+  Int kkt_fallback_refinement; /* a solve's refinement did not converge */
+  Int kkt_fallback_quality;    /* Ipopt raised the pivot tolerance */
+  Int kkt_inertia_mismatch;    /* refinement fallbacks where MUMPS's inertia
+                                  differed from the one already reported */
+  Number t_kkt_analysis_s;
+  Number t_kkt_factorization_s;
+  Number t_kkt_solve_s;
 } TmSolveOutput;
 
 TmIpoptApp* tm_app_create(void);
@@ -118,6 +132,27 @@ Bool tm_app_current_x(TmIpoptApp* app, Number* x);
  * since the process started. Call under the Ipopt lock. */
 void tm_mumps_analysis_reuse(Bool enable);
 void tm_mumps_analysis_counts(long* performed, long* reused);
+
+/* A KKT solver that answers Ipopt's MUMPS calls (analysis, factorisation,
+ * solve) in place of MUMPS. Matrices are MUMPS's: n, nz 1-based triangle
+ * triplets with duplicates to be summed.
+ *   analyse: a handle, or NULL if it cannot (MUMPS is used instead);
+ *            a holds the values at analysis time.
+ *   factor:  0 and *negevals = number of negative eigenvalues, or nonzero
+ *            when it does not trust the factorisation (MUMPS factorises);
+ *   solve:   solves in place; 0, or nonzero when refinement did not converge
+ *            (MUMPS factorises and solves the original rhs);
+ *   release: frees the handle. */
+typedef struct TmKktBackend {
+  void* (*analyse)(int n, int nz, const int* irn, const int* jcn, const double* a);
+  int (*factor)(void* handle, int nz, const double* a, int* negevals);
+  int (*solve)(void* handle, double* rhs);
+  void (*release)(void* handle);
+} TmKktBackend;
+
+/* Selects the KKT solver of the following solves (the table is copied);
+ * NULL selects MUMPS, the default. Call under the Ipopt lock. */
+void tm_kkt_use(const TmKktBackend* backend);
 
 #ifdef __cplusplus
 }

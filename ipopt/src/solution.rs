@@ -2,6 +2,7 @@
 
 use std::time::Duration;
 
+use crate::kkt::KktStats;
 use crate::options::OptionValue;
 use crate::status::Status;
 use crate::structure::FreshReason;
@@ -95,6 +96,9 @@ pub struct SolveStats {
     /// solves with the factors (iterative refinement included).
     pub mumps_factorizations: usize,
     pub mumps_solves: usize,
+    /// The native KKT solver's work and its fallbacks to MUMPS (which the
+    /// `mumps_*` counts and timings above include).
+    pub kkt: KktStats,
 }
 
 /// A solve that ended at a solution (see [`Status::is_success`]).

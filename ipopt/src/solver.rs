@@ -11,6 +11,7 @@ use ipopt_sys as sys;
 use crate::availability;
 use crate::callbacks::{self, Context, Observer};
 use crate::error::{FailedSolve, ProblemError, SolveError};
+use crate::kkt::{KktSolver, KktStats, KKT_SOLVER_OPTION};
 use crate::lock::lock_ipopt;
 use crate::nlp::Nlp;
 use crate::observer::{Control, Iteration, StopToken};
@@ -88,6 +89,7 @@ pub struct Solver {
     /// (each set makes the next solve re-run Ipopt's Initialize).
     internal: Vec<(&'static str, &'static str)>,
     previous: Option<Structure>,
+    kkt: KktSolver,
 }
 
 // SAFETY: the application is only touched under the global Ipopt lock, and
@@ -118,6 +120,7 @@ impl Solver {
             app,
             options: Vec::new(),
             internal: Vec::new(),
+            kkt: KktSolver::process_default(),
             previous: None,
         };
         for (name, value) in [("sb", "yes"), ("option_file_name", "")] {
@@ -139,6 +142,9 @@ impl Solver {
         value: impl Into<OptionValue>,
     ) -> Result<(), OptionError> {
         let value = value.into();
+        if name == KKT_SOLVER_OPTION {
+            return self.set_kkt_solver(value);
+        }
         let ty = self.option_type(name);
         if let Some(e) = OptionError::precheck(name, &value, ty) {
             return Err(e);
@@ -153,6 +159,25 @@ impl Solver {
         self.options.retain(|(n, _)| n != name);
         self.options.push((name.to_owned(), value));
         Ok(())
+    }
+
+    /// `kkt_solver`: handled here, not by Ipopt (see [`KktSolver`]).
+    fn set_kkt_solver(&mut self, value: OptionValue) -> Result<(), OptionError> {
+        let parsed = match &value {
+            OptionValue::Str(s) => s.parse::<KktSolver>(),
+            _ => Err("a string option: mumps or native".to_owned()),
+        };
+        let solver =
+            parsed.map_err(|reason| OptionError::new(KKT_SOLVER_OPTION, &value, reason))?;
+        self.kkt = solver;
+        self.options.retain(|(n, _)| n != KKT_SOLVER_OPTION);
+        self.options.push((KKT_SOLVER_OPTION.to_owned(), value));
+        Ok(())
+    }
+
+    /// The KKT solver the next solve uses.
+    pub fn kkt_solver(&self) -> KktSolver {
+        self.kkt
     }
 
     /// The options set so far, in order, as Ipopt received them (after
@@ -313,6 +338,7 @@ impl Solver {
         let mut buffers = Buffers::new(data.n, data.m);
         let problem = problem_def::<P>(data, control.warm_start, &mut ctx);
         let mut out = buffers.output();
+        self.kkt.select();
         // SAFETY: every pointer in `problem` and `out` refers to data that
         // outlives the call; lengths were validated against n, m and nnz.
         let code = unsafe { sys::tm_app_solve(self.app, &problem, reoptimize as i32, &mut out) };
@@ -323,7 +349,7 @@ impl Solver {
             stop_reason: ctx.stop_reason,
             eval_error: ctx.eval_error.take(),
             message: (!status.is_success() && !message.is_empty()).then_some(message),
-            stats: stats(&out, ctx.callback_time),
+            stats: stats(&out, ctx.callback_time, self.kkt),
             iterate: (out.finalized != 0).then(|| buffers.into_iterate(out.objective)),
         };
         (outcome, ctx.panic.take())
@@ -439,7 +465,7 @@ fn count(i: i32) -> usize {
     i.max(0) as usize
 }
 
-fn stats(out: &sys::TmSolveOutput, callback_time: Duration) -> SolveStats {
+fn stats(out: &sys::TmSolveOutput, callback_time: Duration, kkt: KktSolver) -> SolveStats {
     SolveStats {
         iterations: count(out.iterations),
         cpu_time: seconds(out.cpu_time_s),
@@ -474,6 +500,20 @@ fn stats(out: &sys::TmSolveOutput, callback_time: Duration) -> SolveStats {
         mumps_analyses_reused: count(out.mumps_analyses_reused),
         mumps_factorizations: count(out.mumps_factorizations),
         mumps_solves: count(out.mumps_solves),
+        kkt: KktStats {
+            solver: kkt,
+            analyses: count(out.kkt_analyses),
+            analyses_reused: count(out.kkt_analyses_reused),
+            factorizations: count(out.kkt_factorizations),
+            solves: count(out.kkt_solves),
+            fallback_pivot: count(out.kkt_fallback_pivot),
+            fallback_refinement: count(out.kkt_fallback_refinement),
+            fallback_quality: count(out.kkt_fallback_quality),
+            inertia_mismatches: count(out.kkt_inertia_mismatch),
+            analysis_time: seconds(out.t_kkt_analysis_s),
+            factorization_time: seconds(out.t_kkt_factorization_s),
+            solve_time: seconds(out.t_kkt_solve_s),
+        },
     }
 }
 

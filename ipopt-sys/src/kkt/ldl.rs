@@ -1,0 +1,422 @@
+//! Sparse LDLᵀ with 1×1 pivots in a fixed order (T. Davis's up-looking LDL),
+//! split into a symbolic phase (once per structure: ordering, elimination
+//! tree, column counts, every buffer) and numeric phases that allocate
+//! nothing. No pivoting: a pivot whose value is lost to cancellation makes
+//! the factorisation fail, and the caller falls back to MUMPS.
+
+use super::ordering::{kkt_order, Graph};
+
+const NONE: usize = usize::MAX;
+
+/// A pivot must keep this fraction of the magnitude of the terms it was
+/// summed from (|a_kk| + Σ_j l_kj²|d_j|): its own rounding error is a few ε
+/// of that magnitude, so below 1e-12 (four orders above ε) its sign, and so
+/// the inertia, is not trusted. On the dumped P0/MPC systems 1e-10 sent 15-20 %
+/// of factorisations to MUMPS, 1e-12 6 %; no accepted one ever disagreed with
+/// MUMPS's inertia down to 1e-14 (docs/kkt-solver.md).
+pub const PIVOT_CANCELLATION_TOL: f64 = 1e-12;
+
+/// Backward error a solve must reach, ‖b − Ax‖∞ / (‖A‖∞‖x‖∞ + ‖b‖∞).
+pub const SOLVE_BACKWARD_TOL: f64 = 1e-12;
+
+/// Refinement steps a solve may take to reach `SOLVE_BACKWARD_TOL`.
+pub const MAX_REFINEMENT_STEPS: usize = 3;
+
+/// Why the structure cannot be analysed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum AnalysisError {
+    /// An index is outside 1..=n.
+    IndexOutOfRange { entry: usize },
+    /// The ordering failed (AMD rejected the pattern).
+    Ordering,
+}
+
+/// Why a numeric factorisation was refused (the caller uses MUMPS instead).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FactorError {
+    /// Pivot `column` (in elimination order) is zero or lost to cancellation.
+    UntrustedPivot {
+        column: usize,
+        pivot: f64,
+        magnitude: f64,
+    },
+    /// A value is NaN or infinite.
+    NotFinite,
+}
+
+/// Structure of one KKT matrix given as 1-based lower- or upper-triangle
+/// triplets with duplicates (Ipopt's format for MUMPS), analysed once.
+pub struct Symbolic {
+    n: usize,
+    /// Elimination position → original index, and the inverse.
+    perm: Vec<usize>,
+    iperm: Vec<usize>,
+    /// Upper triangle of P A Pᵀ in compressed columns (duplicates merged).
+    cp: Vec<usize>,
+    ci: Vec<usize>,
+    /// Triplet k → its slot in the compressed values.
+    slot: Vec<usize>,
+    parent: Vec<usize>,
+    lp: Vec<usize>,
+}
+
+impl Symbolic {
+    /// `zero_diagonal[v]`: node v's diagonal is zero in the matrix at hand
+    /// (constraint rows with δ_c = 0); such nodes are ordered after a
+    /// neighbour (see `ordering`).
+    pub fn analyse(
+        n: usize,
+        rows: &[i32],
+        cols: &[i32],
+        zero_diagonal: &[bool],
+    ) -> Result<Symbolic, AnalysisError> {
+        let mut entries = Vec::with_capacity(rows.len());
+        for (k, (&r, &c)) in rows.iter().zip(cols).enumerate() {
+            let ok = |x: i32| x >= 1 && (x as usize) <= n;
+            if !ok(r) || !ok(c) {
+                return Err(AnalysisError::IndexOutOfRange { entry: k });
+            }
+            entries.push((r as usize - 1, c as usize - 1));
+        }
+        let graph = Graph::from_entries(n, &entries);
+        let perm = kkt_order(&graph, zero_diagonal).ok_or(AnalysisError::Ordering)?;
+        let mut iperm = vec![0usize; n];
+        for (new, &old) in perm.iter().enumerate() {
+            iperm[old] = new;
+        }
+        // Permuted upper-triangle positions; every diagonal gets a slot so
+        // that the numeric phase can rely on one.
+        let mut upper: Vec<(usize, usize, usize)> = entries
+            .iter()
+            .enumerate()
+            .map(|(k, &(r, c))| {
+                let (a, b) = (iperm[r], iperm[c]);
+                (a.max(b), a.min(b), k)
+            })
+            .collect();
+        upper.extend((0..n).map(|j| (j, j, NONE)));
+        upper.sort_unstable();
+        let mut cp = vec![0usize; n + 1];
+        let mut ci = Vec::with_capacity(upper.len());
+        let mut slot = vec![0usize; entries.len()];
+        let mut last = (NONE, NONE);
+        for &(col, row, k) in &upper {
+            if (col, row) != last {
+                ci.push(row);
+                cp[col + 1] = ci.len();
+                last = (col, row);
+            }
+            if k != NONE {
+                slot[k] = ci.len() - 1;
+            }
+        }
+        for j in 0..n {
+            cp[j + 1] = cp[j + 1].max(cp[j]);
+        }
+        let (parent, lp) = elimination_tree(n, &cp, &ci);
+        Ok(Symbolic {
+            n,
+            perm,
+            iperm,
+            cp,
+            ci,
+            slot,
+            parent,
+            lp,
+        })
+    }
+
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    pub fn triplets(&self) -> usize {
+        self.slot.len()
+    }
+
+    /// Nonzeros of L below the diagonal.
+    pub fn factor_nonzeros(&self) -> usize {
+        self.lp[self.n]
+    }
+
+    /// Elimination position of original (0-based) index `v`.
+    pub fn position(&self, v: usize) -> usize {
+        self.iperm[v]
+    }
+}
+
+/// Elimination tree and column pointers of L (Davis's ldl_symbolic).
+fn elimination_tree(n: usize, cp: &[usize], ci: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    let mut parent = vec![NONE; n];
+    let mut flag = vec![NONE; n];
+    let mut count = vec![0usize; n];
+    for k in 0..n {
+        flag[k] = k;
+        for &row in &ci[cp[k]..cp[k + 1]] {
+            let mut i = row;
+            while i < k && flag[i] != k {
+                if parent[i] == NONE {
+                    parent[i] = k;
+                }
+                count[i] += 1;
+                flag[i] = k;
+                i = parent[i];
+            }
+        }
+    }
+    let mut lp = vec![0usize; n + 1];
+    for k in 0..n {
+        lp[k + 1] = lp[k] + count[k];
+    }
+    (parent, lp)
+}
+
+/// Numeric factors and every work array, sized by the symbolic phase.
+pub struct Factor {
+    /// Values of P A Pᵀ's upper triangle (kept for the residuals).
+    cx: Vec<f64>,
+    li: Vec<usize>,
+    lx: Vec<f64>,
+    d: Vec<f64>,
+    lnz: Vec<usize>,
+    y: Vec<f64>,
+    pattern: Vec<usize>,
+    flag: Vec<usize>,
+    /// Solve work (permuted): solution, right-hand side, residual/correction.
+    x: Vec<f64>,
+    b: Vec<f64>,
+    r: Vec<f64>,
+    negative: usize,
+    norm_inf: f64,
+    pivot_tol: f64,
+}
+
+/// Outcome of one solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveReport {
+    pub refinement_steps: usize,
+    pub backward_error: f64,
+    /// Whether the backward error reached `SOLVE_BACKWARD_TOL`.
+    pub converged: bool,
+}
+
+impl Factor {
+    pub fn new(sym: &Symbolic) -> Factor {
+        let n = sym.n;
+        let nl = sym.factor_nonzeros();
+        Factor {
+            cx: vec![0.0; sym.ci.len()],
+            li: vec![0; nl],
+            lx: vec![0.0; nl],
+            d: vec![0.0; n],
+            lnz: vec![0; n],
+            y: vec![0.0; n],
+            pattern: vec![0; n],
+            flag: vec![0; n],
+            x: vec![0.0; n],
+            b: vec![0.0; n],
+            r: vec![0.0; n],
+            negative: 0,
+            norm_inf: 0.0,
+            pivot_tol: PIVOT_CANCELLATION_TOL,
+        }
+    }
+
+    /// Replaces `PIVOT_CANCELLATION_TOL` (for measurements and tests).
+    pub fn set_pivot_tolerance(&mut self, tol: f64) {
+        self.pivot_tol = tol;
+    }
+
+    /// Number of negative pivots (= negative eigenvalues, by Sylvester's law,
+    /// when the factorisation succeeded).
+    pub fn negative_pivots(&self) -> usize {
+        self.negative
+    }
+
+    /// Factorises the matrix whose triplet values (in the analysed order)
+    /// are `values`.
+    pub fn factor(&mut self, sym: &Symbolic, values: &[f64]) -> Result<(), FactorError> {
+        debug_assert_eq!(values.len(), sym.slot.len());
+        self.cx.iter_mut().for_each(|v| *v = 0.0);
+        for (&s, &v) in sym.slot.iter().zip(values) {
+            self.cx[s] += v;
+        }
+        if self.cx.iter().any(|v| !v.is_finite()) {
+            return Err(FactorError::NotFinite);
+        }
+        self.norm_inf = symmetric_norm_inf(sym, &self.cx, &mut self.r);
+        self.negative = 0;
+        let tol = self.pivot_tol;
+        let (cp, ci, cx) = (&sym.cp, &sym.ci, &self.cx);
+        let (y, pattern, flag, lnz) = (
+            &mut self.y,
+            &mut self.pattern,
+            &mut self.flag,
+            &mut self.lnz,
+        );
+        let (li, lx, d) = (&mut self.li, &mut self.lx, &mut self.d);
+        for k in 0..sym.n {
+            y[k] = 0.0;
+            let mut top = sym.n;
+            flag[k] = k;
+            lnz[k] = 0;
+            for p in cp[k]..cp[k + 1] {
+                let mut i = ci[p];
+                y[i] += cx[p];
+                let mut len = 0;
+                while flag[i] != k {
+                    pattern[len] = i;
+                    len += 1;
+                    flag[i] = k;
+                    i = sym.parent[i];
+                }
+                while len > 0 {
+                    top -= 1;
+                    len -= 1;
+                    pattern[top] = pattern[len];
+                }
+            }
+            let mut dk = y[k];
+            let mut magnitude = dk.abs();
+            y[k] = 0.0;
+            for &i in &pattern[top..sym.n] {
+                let yi = y[i];
+                y[i] = 0.0;
+                let start = sym.lp[i];
+                let end = start + lnz[i];
+                for p in start..end {
+                    y[li[p]] -= lx[p] * yi;
+                }
+                let l_ki = yi / d[i];
+                dk -= l_ki * yi;
+                magnitude += (l_ki * yi).abs();
+                li[end] = k;
+                lx[end] = l_ki;
+                lnz[i] += 1;
+            }
+            if !(dk.abs() > tol * magnitude) || !dk.is_finite() {
+                return Err(FactorError::UntrustedPivot {
+                    column: k,
+                    pivot: dk,
+                    magnitude,
+                });
+            }
+            d[k] = dk;
+            if dk < 0.0 {
+                self.negative += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves A x = rhs in place (original ordering) with iterative
+    /// refinement against A; the report says whether it converged.
+    pub fn solve(&mut self, sym: &Symbolic, rhs: &mut [f64]) -> SolveReport {
+        let n = sym.n;
+        for k in 0..n {
+            self.b[k] = rhs[sym.perm[k]];
+            self.x[k] = self.b[k];
+        }
+        self.apply_inverse(sym, Buffer::X);
+        let b_norm = max_abs(&self.b);
+        let mut steps = 0;
+        let mut backward;
+        loop {
+            backward = self.residual(sym, b_norm);
+            if backward <= SOLVE_BACKWARD_TOL || steps == MAX_REFINEMENT_STEPS {
+                break;
+            }
+            self.apply_inverse(sym, Buffer::R);
+            for k in 0..n {
+                self.x[k] += self.r[k];
+            }
+            steps += 1;
+        }
+        for k in 0..n {
+            rhs[sym.perm[k]] = self.x[k];
+        }
+        SolveReport {
+            refinement_steps: steps,
+            backward_error: backward,
+            converged: backward <= SOLVE_BACKWARD_TOL,
+        }
+    }
+
+    /// v ← (L D Lᵀ)⁻¹ v in the permuted ordering, for v = x or r.
+    fn apply_inverse(&mut self, sym: &Symbolic, which: Buffer) {
+        let v = match which {
+            Buffer::X => &mut self.x,
+            Buffer::R => &mut self.r,
+        };
+        let n = sym.n;
+        for j in 0..n {
+            let vj = v[j];
+            if vj != 0.0 {
+                let start = sym.lp[j];
+                for p in start..start + self.lnz[j] {
+                    v[self.li[p]] -= self.lx[p] * vj;
+                }
+            }
+        }
+        for j in 0..n {
+            v[j] /= self.d[j];
+        }
+        for j in (0..n).rev() {
+            let start = sym.lp[j];
+            let mut s = v[j];
+            for p in start..start + self.lnz[j] {
+                s -= self.lx[p] * v[self.li[p]];
+            }
+            v[j] = s;
+        }
+    }
+
+    /// r ← b − C x and the backward error of x.
+    fn residual(&mut self, sym: &Symbolic, b_norm: f64) -> f64 {
+        self.r.copy_from_slice(&self.b);
+        for j in 0..sym.n {
+            let xj = self.x[j];
+            for p in sym.cp[j]..sym.cp[j + 1] {
+                let i = sym.ci[p];
+                let v = self.cx[p];
+                self.r[i] -= v * xj;
+                if i != j {
+                    self.r[j] -= v * self.x[i];
+                }
+            }
+        }
+        let r_norm = max_abs(&self.r);
+        let x_norm = max_abs(&self.x);
+        let scale = self.norm_inf * x_norm + b_norm;
+        if scale == 0.0 {
+            0.0
+        } else {
+            r_norm / scale
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Buffer {
+    X,
+    R,
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// ‖A‖∞ of the symmetric matrix stored as its upper triangle; `work` is n long.
+fn symmetric_norm_inf(sym: &Symbolic, cx: &[f64], work: &mut [f64]) -> f64 {
+    work.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..sym.n {
+        for p in sym.cp[j]..sym.cp[j + 1] {
+            let i = sym.ci[p];
+            work[j] += cx[p].abs();
+            if i != j {
+                work[i] += cx[p].abs();
+            }
+        }
+    }
+    work.iter().fold(0.0f64, |m, v| m.max(*v))
+}
