@@ -479,7 +479,6 @@ bool g_have_backend = false;
 TmKktBackend g_backend;
 std::vector<NativeState*> g_native;
 long g_kkt_analyses = 0, g_kkt_reused = 0, g_kkt_factorizations = 0, g_kkt_solves = 0;
-long g_kkt_delays = 0;
 long g_kkt_fb_pivot = 0, g_kkt_fb_refinement = 0, g_kkt_fb_quality = 0, g_kkt_mismatch = 0;
 double g_kkt_analysis_s = 0.0, g_kkt_factorization_s = 0.0, g_kkt_solve_s = 0.0;
 
@@ -582,11 +581,9 @@ void native_factor(NativeState* st) {
     ++g_kkt_fb_quality;  // Ipopt asked for more accuracy: MUMPS's pivoting
   } else {
     int neg = 0;
-    const int delays_before = g_backend.delays(st->handle);
     const double started = monotonic_s();
     const int code = g_backend.factor(st->handle, id->nz, id->a, &neg);
     g_kkt_factorization_s += monotonic_s() - started;
-    g_kkt_delays += g_backend.delays(st->handle) - delays_before;
     if (code == 0) {
       ++g_kkt_factorizations;
       st->native_factors = true;
@@ -664,8 +661,7 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
 
 extern "C" void tm_kkt_use(const TmKktBackend* backend) {
   g_have_backend = backend != NULL && backend->analyse != NULL && backend->factor != NULL &&
-                   backend->solve != NULL && backend->delays != NULL &&
-                   backend->release != NULL;
+                   backend->solve != NULL && backend->release != NULL;
   if (g_have_backend) g_backend = *backend;
 }
 
@@ -771,7 +767,6 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
     const long kkt_before[8] = {g_kkt_analyses, g_kkt_reused, g_kkt_factorizations,
                                 g_kkt_solves, g_kkt_fb_pivot, g_kkt_fb_refinement,
                                 g_kkt_fb_quality, g_kkt_mismatch};
-    const long kkt_delays_before = g_kkt_delays;
     const double kkt_time_before[3] = {g_kkt_analysis_s, g_kkt_factorization_s,
                                        g_kkt_solve_s};
     SmartPtr<TNLP> tnlp = GetRawPtr(app->tnlp);
@@ -795,7 +790,6 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
     out->kkt_analyses_reused = static_cast<Int>(g_kkt_reused - kkt_before[1]);
     out->kkt_factorizations = static_cast<Int>(g_kkt_factorizations - kkt_before[2]);
     out->kkt_solves = static_cast<Int>(g_kkt_solves - kkt_before[3]);
-    out->kkt_delays = static_cast<Int>(g_kkt_delays - kkt_delays_before);
     out->kkt_fallback_pivot = static_cast<Int>(g_kkt_fb_pivot - kkt_before[4]);
     out->kkt_fallback_refinement = static_cast<Int>(g_kkt_fb_refinement - kkt_before[5]);
     out->kkt_fallback_quality = static_cast<Int>(g_kkt_fb_quality - kkt_before[6]);

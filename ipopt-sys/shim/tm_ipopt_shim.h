@@ -90,7 +90,6 @@ typedef struct TmSolveOutput {
   Int kkt_analyses;
   Int kkt_analyses_reused;
   Int kkt_factorizations;
-  Int kkt_delays;              /* re-analyses to retry a cancelled pivot */
   Int kkt_solves;
   Int kkt_fallback_pivot;      /* a pivot lost to cancellation (or not finite) */
   Int kkt_fallback_refinement; /* a solve's refinement did not converge */
@@ -143,14 +142,11 @@ void tm_mumps_analysis_counts(long* performed, long* reused);
  *            when it does not trust the factorisation (MUMPS factorises);
  *   solve:   solves in place; 0, or nonzero when refinement did not converge
  *            (MUMPS factorises and solves the original rhs);
- *   delays:  re-analyses the handle made so far to retry a cancelled pivot
- *            in another order (counted, not a fallback);
  *   release: frees the handle. */
 typedef struct TmKktBackend {
   void* (*analyse)(int n, int nz, const int* irn, const int* jcn, const double* a);
   int (*factor)(void* handle, int nz, const double* a, int* negevals);
   int (*solve)(void* handle, double* rhs);
-  int (*delays)(void* handle);
   void (*release)(void* handle);
 } TmKktBackend;
 

@@ -91,9 +91,6 @@ pub struct KktStats {
     /// Native numeric factorisations and solves.
     pub factorizations: usize,
     pub solves: usize,
-    /// Re-analyses made to retry a cancelled pivot in a delayed order (the
-    /// factorisation then either succeeded natively or fell back).
-    pub delays: usize,
     /// Factorisations handed to MUMPS: a pivot lost to cancellation (or a
     /// value not finite), a solve whose refinement did not converge, or a
     /// pivot tolerance raised by Ipopt (its request for more accuracy).

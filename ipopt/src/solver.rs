@@ -506,7 +506,6 @@ fn stats(out: &sys::TmSolveOutput, callback_time: Duration, kkt: KktSolver) -> S
             analyses_reused: count(out.kkt_analyses_reused),
             factorizations: count(out.kkt_factorizations),
             solves: count(out.kkt_solves),
-            delays: count(out.kkt_delays),
             fallback_pivot: count(out.kkt_fallback_pivot),
             fallback_refinement: count(out.kkt_fallback_refinement),
             fallback_quality: count(out.kkt_fallback_quality),

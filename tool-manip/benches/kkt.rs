@@ -49,6 +49,29 @@ fn kkt_times(st: &SolveStats) -> (f64, f64, f64) {
     )
 }
 
+/// Milliseconds per native factorisation and per MUMPS factorisation of one
+/// solve (NaN where there were none).
+fn per_call(st: &SolveStats) -> (f64, f64) {
+    let per = |t: Duration, n: usize| if n == 0 { f64::NAN } else { ms(t) / n as f64 };
+    (
+        per(st.kkt.factorization_time, st.kkt.factorizations),
+        per(st.timings.mumps_factorization, st.mumps_factorizations),
+    )
+}
+
+fn finite(v: &[f64]) -> Vec<f64> {
+    v.iter().copied().filter(|x| x.is_finite()).collect()
+}
+
+fn median(v: &[f64]) -> f64 {
+    let v = finite(v);
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        quantile(&v, 0.5)
+    }
+}
+
 #[derive(Default)]
 struct Cold {
     solve_ms: Vec<f64>,
@@ -60,6 +83,10 @@ struct Cold {
     objective: f64,
     fallbacks: usize,
     factorizations: usize,
+    native_analysis_ms: Vec<f64>,
+    mumps_analysis_ms: Vec<f64>,
+    native_factor_ms: Vec<f64>,
+    mumps_factor_ms: Vec<f64>,
 }
 
 #[derive(Default)]
@@ -70,6 +97,8 @@ struct Warm {
     fallbacks: usize,
     factorizations: usize,
     mismatches: usize,
+    native_factor_ms: Vec<f64>,
+    mumps_factor_ms: Vec<f64>,
 }
 
 fn cold(s: &Scenario, name: &str, into: &mut Cold) -> Plan {
@@ -95,6 +124,11 @@ fn cold(s: &Scenario, name: &str, into: &mut Cold) -> Plan {
     into.objective = p.objective;
     into.fallbacks += st.kkt.fallbacks();
     into.factorizations += st.kkt.factorizations + st.mumps_factorizations;
+    into.native_analysis_ms.push(ms(st.kkt.analysis_time));
+    into.mumps_analysis_ms.push(ms(t.mumps_analysis));
+    let (native, mumps) = per_call(st);
+    into.native_factor_ms.push(native);
+    into.mumps_factor_ms.push(mumps);
     p
 }
 
@@ -130,6 +164,9 @@ fn warm(s: &Scenario, p: &Plan, name: &str, steps: usize, into: &mut Warm) {
             into.fallbacks += st.kkt.fallbacks();
             into.factorizations += st.kkt.factorizations + st.mumps_factorizations;
             into.mismatches += st.kkt.inertia_mismatches;
+            let (native, mumps) = per_call(st);
+            into.native_factor_ms.push(native);
+            into.mumps_factor_ms.push(mumps);
         }
     }
 }
@@ -174,6 +211,13 @@ fn main() {
             c.fallbacks,
             c.factorizations,
         );
+        println!(
+            "         analysis native {:.2} ms, MUMPS {:.2} ms | per factorisation: native calls {:.3} ms, MUMPS calls {:.3} ms",
+            median(&c.native_analysis_ms),
+            median(&c.mumps_analysis_ms),
+            median(&c.native_factor_ms),
+            median(&c.mumps_factor_ms),
+        );
     }
     println!("MPC warm steps (N = 160, default MPC options)");
     for (name, w) in SOLVERS.iter().zip(&warms) {
@@ -189,22 +233,22 @@ fn main() {
             w.factorizations,
             w.mismatches,
         );
+        println!(
+            "         per factorisation: native calls {:.3} ms, MUMPS calls {:.3} ms",
+            median(&w.native_factor_ms),
+            median(&w.mumps_factor_ms),
+        );
     }
-    let ratio = |a: f64, b: f64| b / a;
+    let cold_p50 = |k: usize| quantile(&colds[k].solve_ms, 0.5);
+    let warm_p50 = |k: usize| quantile(&warms[k].step_ms, 0.5);
+    let per_native_call = median(&colds[1].native_factor_ms);
+    let per_mumps_call = median(&colds[0].mumps_factor_ms);
     println!(
-        "ratios native/mumps: TO cold solve {:.2}, per factorisation {:.3}, MPC warm p50 {:.2}",
-        ratio(
-            quantile(&colds[0].solve_ms, 0.5),
-            quantile(&colds[1].solve_ms, 0.5)
-        ),
-        ratio(
-            quantile(&colds[0].factor_ms, 0.5),
-            quantile(&colds[1].factor_ms, 0.5)
-        ),
-        ratio(
-            quantile(&warms[0].step_ms, 0.5),
-            quantile(&warms[1].step_ms, 0.5)
-        ),
+        "ratios native/mumps: TO cold solve {:.2}, factorisation (native call / MUMPS call, P0 TO) {:.3} ({:.1}x faster), MPC warm p50 {:.2}",
+        cold_p50(1) / cold_p50(0),
+        per_native_call / per_mumps_call,
+        per_mumps_call / per_native_call,
+        warm_p50(1) / warm_p50(0),
     );
     println!(
         "BENCH name=kkt_to_cold mumps_ms={:.3} native_ms={:.3}",

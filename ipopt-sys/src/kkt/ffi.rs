@@ -12,7 +12,6 @@ pub fn native_backend() -> TmKktBackend {
         analyse: Some(analyse),
         factor: Some(factor),
         solve: Some(solve),
-        delays: Some(delays),
         release: Some(release),
     }
 }
@@ -87,16 +86,6 @@ unsafe extern "C" fn solve(handle: *mut c_void, rhs: *mut f64) -> c_int {
         Ok(_) => 1,
         Err(_) => 3,
     }
-}
-
-/// Re-analyses made to retry cancelled pivots (0 for a null handle).
-unsafe extern "C" fn delays(handle: *mut c_void) -> c_int {
-    if handle.is_null() {
-        return 0;
-    }
-    // SAFETY: as in `factor`.
-    let solver = unsafe { &*handle.cast::<KktSolver>() };
-    solver.delays().min(c_int::MAX as usize) as c_int
 }
 
 unsafe extern "C" fn release(handle: *mut c_void) {

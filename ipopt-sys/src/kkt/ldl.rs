@@ -70,15 +70,16 @@ impl Symbolic {
         cols: &[i32],
         zero_diagonal: &[bool],
     ) -> Result<Symbolic, AnalysisError> {
-        let entries = zero_based_entries(n, rows, cols)?;
+        let mut entries = Vec::with_capacity(rows.len());
+        for (k, (&r, &c)) in rows.iter().zip(cols).enumerate() {
+            let ok = |x: i32| x >= 1 && (x as usize) <= n;
+            if !ok(r) || !ok(c) {
+                return Err(AnalysisError::IndexOutOfRange { entry: k });
+            }
+            entries.push((r as usize - 1, c as usize - 1));
+        }
         let graph = Graph::from_entries(n, &entries);
-        let (perm, _) = kkt_order(&graph, zero_diagonal).ok_or(AnalysisError::Ordering)?;
-        Ok(Symbolic::with_order(n, &entries, perm))
-    }
-
-    /// The symbolic factorisation in a given elimination order (position →
-    /// node) of the 0-based triangle entries.
-    pub(crate) fn with_order(n: usize, entries: &[(usize, usize)], perm: Vec<usize>) -> Symbolic {
+        let perm = kkt_order(&graph, zero_diagonal).ok_or(AnalysisError::Ordering)?;
         let mut iperm = vec![0usize; n];
         for (new, &old) in perm.iter().enumerate() {
             iperm[old] = new;
@@ -113,7 +114,7 @@ impl Symbolic {
             cp[j + 1] = cp[j + 1].max(cp[j]);
         }
         let (parent, lp) = elimination_tree(n, &cp, &ci);
-        Symbolic {
+        Ok(Symbolic {
             n,
             perm,
             iperm,
@@ -122,12 +123,7 @@ impl Symbolic {
             slot,
             parent,
             lp,
-        }
-    }
-
-    /// The elimination order (position → original 0-based index).
-    pub fn order(&self) -> &[usize] {
-        &self.perm
+        })
     }
 
     pub fn dim(&self) -> usize {
@@ -147,26 +143,6 @@ impl Symbolic {
     pub fn position(&self, v: usize) -> usize {
         self.iperm[v]
     }
-}
-
-/// The triplets as 0-based (row, col), checked against n.
-pub(crate) fn zero_based_entries(
-    n: usize,
-    rows: &[i32],
-    cols: &[i32],
-) -> Result<Vec<(usize, usize)>, AnalysisError> {
-    let ok = |x: i32| x >= 1 && (x as usize) <= n;
-    rows.iter()
-        .zip(cols)
-        .enumerate()
-        .map(|(k, (&r, &c))| {
-            if ok(r) && ok(c) {
-                Ok((r as usize - 1, c as usize - 1))
-            } else {
-                Err(AnalysisError::IndexOutOfRange { entry: k })
-            }
-        })
-        .collect()
 }
 
 /// Elimination tree and column pointers of L (Davis's ldl_symbolic).
@@ -249,10 +225,6 @@ impl Factor {
     /// Replaces `PIVOT_CANCELLATION_TOL` (for measurements and tests).
     pub fn set_pivot_tolerance(&mut self, tol: f64) {
         self.pivot_tol = tol;
-    }
-
-    pub fn pivot_tolerance(&self) -> f64 {
-        self.pivot_tol
     }
 
     /// Number of negative pivots (= negative eigenvalues, by Sylvester's law,

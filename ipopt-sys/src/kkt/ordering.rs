@@ -86,9 +86,7 @@ fn amd_order(g: &Graph) -> Option<Vec<usize>> {
 /// constraints that share their only eliminated neighbour give an exact
 /// zero pivot (measured on P0's KKT matrices). Unmatched zero-diagonal nodes
 /// (a structurally rank-deficient Jacobian) go last.
-/// Also returns the matching: partner[p] is the zero-diagonal node placed
-/// right after p (usize::MAX if none).
-pub(crate) fn kkt_order(g: &Graph, zero_diagonal: &[bool]) -> Option<(Vec<usize>, Vec<usize>)> {
+pub(crate) fn kkt_order(g: &Graph, zero_diagonal: &[bool]) -> Option<Vec<usize>> {
     let n = g.len();
     let amd = amd_order(g)?;
     let mut rank = vec![0usize; n];
@@ -112,50 +110,7 @@ pub(crate) fn kkt_order(g: &Graph, zero_diagonal: &[bool]) -> Option<(Vec<usize>
     unmatched.sort_by_key(|&v| rank[v]);
     order.extend(unmatched);
     debug_assert_eq!(order.len(), n);
-    Some((order, partner))
-}
-
-/// `order` with node `v` (and the zero-diagonal node matched to it, which
-/// must stay after it) moved to right after the last of their neighbours:
-/// its pivot then comes from the Schur complement of its whole neighbourhood
-/// instead of the leading block it cancelled in. Every zero-diagonal node
-/// still follows its matched neighbour. `None` if v is already after all its
-/// neighbours (nothing to gain).
-pub(crate) fn delayed(
-    g: &Graph,
-    order: &[usize],
-    partner: &[usize],
-    v: usize,
-) -> Option<Vec<usize>> {
-    let n = order.len();
-    let mut position = vec![0usize; n];
-    for (i, &u) in order.iter().enumerate() {
-        position[u] = i;
-    }
-    let mut group = vec![v];
-    if partner[v] != usize::MAX {
-        group.push(partner[v]);
-    }
-    let last = group
-        .iter()
-        .flat_map(|&w| g.neighbours(w).iter().copied())
-        .filter(|u| !group.contains(u))
-        .map(|u| position[u])
-        .max()?;
-    if last < position[v] {
-        return None;
-    }
-    let mut out = Vec::with_capacity(n);
-    for &u in order {
-        if group.contains(&u) {
-            continue;
-        }
-        out.push(u);
-        if position[u] == last {
-            out.extend_from_slice(&group);
-        }
-    }
-    Some(out)
+    Some(order)
 }
 
 /// partner[p] = the zero-diagonal node matched to nonzero-diagonal node p,
@@ -252,7 +207,7 @@ mod tests {
         // A path x0 - c1 - x2 - c3 with zero diagonals on c1 and c3.
         let g = Graph::from_entries(4, &[(1, 0), (2, 1), (3, 2), (0, 0), (2, 2)]);
         let zero = [false, true, false, true];
-        assert_matched_prefixes(&g, &zero, &kkt_order(&g, &zero).unwrap().0);
+        assert_matched_prefixes(&g, &zero, &kkt_order(&g, &zero).unwrap());
     }
 
     #[test]
@@ -260,30 +215,9 @@ mod tests {
         // c1 touches x0 only; c2 touches x0 and x3: c2 must wait for x3.
         let g = Graph::from_entries(4, &[(1, 0), (2, 0), (3, 2)]);
         let zero = [false, true, true, false];
-        let (order, _) = kkt_order(&g, &zero).unwrap();
+        let order = kkt_order(&g, &zero).unwrap();
         assert_matched_prefixes(&g, &zero, &order);
         let pos = |v: usize| order.iter().position(|&u| u == v).unwrap();
         assert!(pos(2) > pos(3), "{order:?}");
-    }
-
-    #[test]
-    fn a_delayed_node_moves_past_its_neighbours_with_its_partner() {
-        // x0 - c1 - x2 - c3 - x4 path; delay the first primal eliminated
-        // (all its neighbours come after it).
-        let g = Graph::from_entries(5, &[(1, 0), (2, 1), (3, 2), (4, 3)]);
-        let zero = [false, true, false, true, false];
-        let (order, partner) = kkt_order(&g, &zero).unwrap();
-        let v = order[0];
-        let moved = delayed(&g, &order, &partner, v).expect("v has later neighbours");
-        assert_matched_prefixes(&g, &zero, &moved);
-        let pos = |o: &[usize], u: usize| o.iter().position(|&w| w == u).unwrap();
-        for &u in g.neighbours(v) {
-            if u != partner[v] {
-                assert!(pos(&moved, u) < pos(&moved, v), "{moved:?}");
-            }
-        }
-        if partner[v] != usize::MAX {
-            assert_eq!(pos(&moved, partner[v]), pos(&moved, v) + 1);
-        }
     }
 }
