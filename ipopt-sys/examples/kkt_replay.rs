@@ -4,7 +4,9 @@
 //!
 //!     cargo run --release -p ipopt-sys --example kkt_replay -- DIR [REPS]
 //!
-//! `KKT_PIVOT_TOL` replaces the pivot cancellation tolerance.
+//! `KKT_PIVOT_TOL` replaces the pivot test by a fixed relative tolerance;
+//! `KKT_ANALYSIS_FROM=FILE` analyses every system with FILE's values (the
+//! first factorisation of a solve, as Ipopt runs do) instead of its own.
 
 use ipopt_sys::kkt::{dump::KktDump, KktSolver};
 use std::io::Read;
@@ -40,9 +42,14 @@ fn main() {
     println!("file n nnz_L mumps_neg native_neg factor_ms solve_ms backward_err status");
     for path in paths {
         let dump = KktDump::parse(&read(&path)).expect("valid dump");
+        // As in an Ipopt run, the analysis may come from another matrix of
+        // the same structure (the first factorisation of the solve).
+        let analysed = std::env::var("KKT_ANALYSIS_FROM")
+            .map(|p| KktDump::parse(&read(std::path::Path::new(&p))).expect("valid dump"));
+        let first = analysed.as_ref().unwrap_or(&dump);
         let t = Instant::now();
         let mut solver =
-            KktSolver::analyse(dump.n, &dump.rows, &dump.cols, &dump.values).expect("analysis");
+            KktSolver::analyse(first.n, &first.rows, &first.cols, &first.values).expect("analysis");
         if let Ok(tol) = std::env::var("KKT_PIVOT_TOL") {
             solver.set_pivot_tolerance(tol.parse().expect("KKT_PIVOT_TOL"));
         }

@@ -377,7 +377,8 @@ void reset_ordering_seed() {
 
 // KKT dump (TM_KKT_DUMP=DIR): each numeric factorisation MUMPS receives is
 // written to DIR/kkt-NNNN.txt with MUMPS's verdict and the first right-hand
-// side solved with it, for the fixtures of the native KKT solver. Format:
+// side solved with it, for the fixtures of the native KKT solver; so is the
+// matrix of each native analysis (its verdict fields are then 0 0). Format:
 //   n nz info1 negevals
 //   nz lines "row col value" (1-based, as Ipopt passes them, duplicates kept)
 //   "rhs" then n values, "sol" then n values (absent if no solve followed)
@@ -389,7 +390,7 @@ const char* dump_dir() {
   return (dir != NULL && dir[0] != '\0') ? dir : NULL;
 }
 
-void dump_factorization(const DMUMPS_STRUC_C* id) {
+void dump_factorization(const DMUMPS_STRUC_C* id, int info1, int negevals) {
   const char* dir = dump_dir();
   if (dir == NULL) return;
   if (g_dump_pending != NULL) fclose(g_dump_pending);
@@ -398,7 +399,7 @@ void dump_factorization(const DMUMPS_STRUC_C* id) {
   FILE* f = fopen(path, "w");
   g_dump_pending = f;
   if (f == NULL) return;
-  fprintf(f, "%d %d %d %d\n", id->n, id->nz, id->info[0], id->infog[11]);
+  fprintf(f, "%d %d %d %d\n", id->n, id->nz, info1, negevals);
   for (MUMPS_INT k = 0; k < id->nz; ++k)
     fprintf(f, "%d %d %.17g\n", id->irn[k], id->jcn[k], id->a[k]);
 }
@@ -443,7 +444,7 @@ void mumps_call(DMUMPS_STRUC_C* id) {
   const double started = monotonic_s();
   real(id);
   account(job, monotonic_s() - started);
-  if (dumping && job == 2) dump_factorization(id);
+  if (dumping && job == 2) dump_factorization(id, id->info[0], id->infog[11]);
   if (dumping && job == 3) {
     dump_vector("sol", id->rhs, id->n);
     dump_finish();
@@ -561,6 +562,10 @@ bool native_analyse(DMUMPS_STRUC_C* id) {
   }
   drop_native_analysis(st);
   st->mumps_current = false;
+  if (dump_dir() != NULL) {
+    dump_factorization(id, 0, 0);  // the values the native analysis orders by
+    dump_finish();
+  }
   const double started = monotonic_s();
   st->handle = g_backend.analyse(id->n, id->nz, id->irn, id->jcn, id->a);
   g_kkt_analysis_s += monotonic_s() - started;

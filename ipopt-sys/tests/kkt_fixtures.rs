@@ -205,18 +205,40 @@ fn n160_systems_match_mumps_inertia_and_solve() {
 }
 
 #[test]
-fn last_p0_system_is_either_exact_or_refused() {
-    // At the last P0 iteration one pivot cancels to ~2e-13 of its terms.
+fn last_p0_system_is_accepted_with_mumps_inertia() {
+    // At the last P0 iteration one pivot cancels to 2.3e-13 of its terms: a
+    // fixed 1e-12 tolerance refused it; it is still 30 times its rounding
+    // bound (10·m·ε), so it is accepted, with MUMPS's inertia.
     let d = fixture("p0-n160-iter17");
-    match analyse(&d).factor(&d.values) {
-        Ok(native) => assert_eq!(native, d.mumps_negative),
-        Err(FactorError::UntrustedPivot {
-            pivot, magnitude, ..
-        }) => {
-            assert!(pivot.abs() <= 1e-12 * magnitude)
-        }
-        Err(e) => panic!("{e:?}"),
+    let mut solver = analyse(&fixture("p0-n160-iter00"));
+    assert_eq!(solver.factor(&d.values), Ok(d.mumps_negative));
+    solve_dumped_rhs(&d, &mut solver);
+    let mut strict = analyse(&fixture("p0-n160-iter00"));
+    strict.set_pivot_tolerance(1e-12);
+    assert!(matches!(
+        strict.factor(&d.values),
+        Err(FactorError::UntrustedPivot { .. })
+    ));
+}
+
+#[test]
+fn zero_primal_diagonals_after_the_analysis_are_refused_not_guessed() {
+    // P0's first Newton matrix has 321 primal rows whose Hessian and Σ
+    // entries are exactly zero; the ordering (made on iteration 0, where they
+    // were not) meets one as an exactly zero 1×1 pivot. MUMPS factorises it
+    // with 2×2 pivots: the known limitation of 1×1 pivots, answered by the
+    // fallback, never by a guessed inertia.
+    let first = fixture("p0-n160-iter00");
+    let d = fixture("p0-n160-iter01");
+    let mut solver = analyse(&first);
+    match solver.factor(&d.values) {
+        Err(FactorError::UntrustedPivot { pivot, .. }) => assert_eq!(pivot, 0.0),
+        other => panic!("expected a refusal, got {other:?}"),
     }
+    assert_eq!((d.mumps_info, d.mumps_negative), (0, 2574));
+    // The same solver still factorises the next iteration's matrix.
+    let next = fixture("p0-n160-iter10");
+    assert_eq!(solver.factor(&next.values), Ok(next.mumps_negative));
 }
 
 #[test]

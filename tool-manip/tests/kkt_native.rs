@@ -100,6 +100,10 @@ fn mpc_steps_same_objectives_on_both_solvers() {
         let kkt = &b.stats.as_ref().unwrap().kkt;
         assert_eq!(kkt.solver, KktSolver::Native);
         assert_eq!(kkt.inertia_mismatches, 0, "step {k}");
+        // Measured: the cold first step hands one factorisation (its first
+        // Newton matrix, like P0's) to MUMPS, the warm steps none.
+        let allowed = if b.warm_started { 0 } else { 1 };
+        assert!(kkt.fallbacks() <= allowed, "step {k}: {kkt:?}");
         reused += kkt.analyses_reused;
     }
     // The warm steps re-solve the same structure: its analysis is kept.

@@ -8,13 +8,17 @@ use super::ordering::{kkt_order, Graph};
 
 const NONE: usize = usize::MAX;
 
-/// A pivot must keep this fraction of the magnitude of the terms it was
-/// summed from (|a_kk| + Σ_j l_kj²|d_j|): its own rounding error is a few ε
-/// of that magnitude, so below 1e-12 (four orders above ε) its sign, and so
-/// the inertia, is not trusted. On the dumped P0/MPC systems 1e-10 sent 15-20 %
-/// of factorisations to MUMPS, 1e-12 6 %; no accepted one ever disagreed with
-/// MUMPS's inertia down to 1e-14 (docs/kkt-solver.md).
-pub const PIVOT_CANCELLATION_TOL: f64 = 1e-12;
+/// A pivot d_k = a_kk − Σ_j l_kj² d_j (m_k terms) is trusted only if
+/// |d_k| > PIVOT_ROUNDING_FACTOR · m_k · ε · (|a_kk| + Σ_j l_kj²|d_j|): the
+/// bracket is the diagonal of |L||D||Lᵀ| (the growth of the factorisation),
+/// m_k·ε times it bounds d_k's own rounding error, so a trusted pivot is at
+/// least ten times its error bound and its sign is not an artefact of the
+/// arithmetic. Sylvester's law then gives the exact inertia of the computed
+/// L D Lᵀ = A + E, |E| ≲ m·ε·(|A| + |L||D||Lᵀ|); like MUMPS's threshold
+/// pivoting this bounds E, it does not prove A's inertia equal to A + E's.
+/// (A fixed 1e-10 relative tolerance sent 15-20 % of P0/MPC factorisations
+/// to MUMPS, 1e-12 6 %; see docs/kkt-solver.md.)
+pub const PIVOT_ROUNDING_FACTOR: f64 = 10.0;
 
 /// Backward error a solve must reach, ‖b − Ax‖∞ / (‖A‖∞‖x‖∞ + ‖b‖∞).
 pub const SOLVE_BACKWARD_TOL: f64 = 1e-12;
@@ -188,7 +192,8 @@ pub struct Factor {
     r: Vec<f64>,
     negative: usize,
     norm_inf: f64,
-    pivot_tol: f64,
+    /// Fixed relative tolerance replacing the rounding bound (measurements).
+    pivot_tol: Option<f64>,
 }
 
 /// Outcome of one solve.
@@ -218,13 +223,14 @@ impl Factor {
             r: vec![0.0; n],
             negative: 0,
             norm_inf: 0.0,
-            pivot_tol: PIVOT_CANCELLATION_TOL,
+            pivot_tol: None,
         }
     }
 
-    /// Replaces `PIVOT_CANCELLATION_TOL` (for measurements and tests).
+    /// Replaces the rounding-bound test by |d_k| > tol · magnitude (for
+    /// measurements and tests).
     pub fn set_pivot_tolerance(&mut self, tol: f64) {
-        self.pivot_tol = tol;
+        self.pivot_tol = Some(tol);
     }
 
     /// Number of negative pivots (= negative eigenvalues, by Sylvester's law,
@@ -294,7 +300,9 @@ impl Factor {
                 lx[end] = l_ki;
                 lnz[i] += 1;
             }
-            if !(dk.abs() > tol * magnitude) || !dk.is_finite() {
+            let terms = (sym.n - top + 1) as f64;
+            let rel = tol.unwrap_or(PIVOT_ROUNDING_FACTOR * terms * f64::EPSILON);
+            if !(dk.abs() > rel * magnitude) || !dk.is_finite() {
                 return Err(FactorError::UntrustedPivot {
                     column: k,
                     pivot: dk,

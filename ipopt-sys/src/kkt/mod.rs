@@ -14,7 +14,7 @@ mod ordering;
 pub use ffi::native_backend;
 pub use ldl::{
     AnalysisError, Factor, FactorError, SolveReport, Symbolic, MAX_REFINEMENT_STEPS,
-    PIVOT_CANCELLATION_TOL, SOLVE_BACKWARD_TOL,
+    PIVOT_ROUNDING_FACTOR, SOLVE_BACKWARD_TOL,
 };
 
 /// Symbolic analysis plus numeric factors of one structure.
@@ -57,7 +57,8 @@ impl KktSolver {
         self.factor.solve(&self.symbolic, rhs)
     }
 
-    /// Replaces `PIVOT_CANCELLATION_TOL` (for measurements and tests).
+    /// A fixed relative pivot tolerance instead of the rounding bound of
+    /// `PIVOT_ROUNDING_FACTOR` (for measurements and tests).
     pub fn set_pivot_tolerance(&mut self, tol: f64) {
         self.factor.set_pivot_tolerance(tol);
     }
