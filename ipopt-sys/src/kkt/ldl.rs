@@ -88,34 +88,50 @@ impl Symbolic {
         for (new, &old) in perm.iter().enumerate() {
             iperm[old] = new;
         }
-        // Permuted upper-triangle positions; every diagonal gets a slot so
-        // that the numeric phase can rely on one.
-        let mut upper: Vec<(usize, usize, usize)> = entries
+        // Permuted upper-triangle positions (column = the later of the two),
+        // bucketed by column, each column sorted by row and merged; every
+        // diagonal gets a slot so that the numeric phase can rely on one.
+        let upper: Vec<(usize, usize)> = entries
             .iter()
-            .enumerate()
-            .map(|(k, &(r, c))| {
+            .map(|&(r, c)| {
                 let (a, b) = (iperm[r], iperm[c]);
-                (a.max(b), a.min(b), k)
+                (a.max(b), a.min(b))
             })
             .collect();
-        upper.extend((0..n).map(|j| (j, j, NONE)));
-        upper.sort_unstable();
-        let mut cp = vec![0usize; n + 1];
-        let mut ci = Vec::with_capacity(upper.len());
-        let mut slot = vec![0usize; entries.len()];
-        let mut last = (NONE, NONE);
-        for &(col, row, k) in &upper {
-            if (col, row) != last {
-                ci.push(row);
-                cp[col + 1] = ci.len();
-                last = (col, row);
-            }
-            if k != NONE {
-                slot[k] = ci.len() - 1;
-            }
+        let mut start = vec![0usize; n + 1];
+        for &(col, _) in &upper {
+            start[col + 1] += 1;
         }
         for j in 0..n {
-            cp[j + 1] = cp[j + 1].max(cp[j]);
+            start[j + 1] += start[j] + 1; // + the diagonal
+        }
+        let mut bucket = vec![(0usize, usize::MAX); start[n]];
+        let mut next: Vec<usize> = start[..n].to_vec();
+        for j in 0..n {
+            bucket[next[j]] = (j, NONE);
+            next[j] += 1;
+        }
+        for (k, &(col, row)) in upper.iter().enumerate() {
+            bucket[next[col]] = (row, k);
+            next[col] += 1;
+        }
+        let mut cp = vec![0usize; n + 1];
+        let mut ci = Vec::with_capacity(bucket.len());
+        let mut slot = vec![0usize; entries.len()];
+        for j in 0..n {
+            let column = &mut bucket[start[j]..start[j + 1]];
+            column.sort_unstable();
+            let mut last = NONE;
+            for &(row, k) in column.iter() {
+                if row != last {
+                    ci.push(row);
+                    last = row;
+                }
+                if k != NONE {
+                    slot[k] = ci.len() - 1;
+                }
+            }
+            cp[j + 1] = ci.len();
         }
         let (parent, lp) = elimination_tree(n, &cp, &ci);
         Ok(Symbolic {

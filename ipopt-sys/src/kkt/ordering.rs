@@ -104,8 +104,12 @@ pub(crate) fn kkt_order(g: &Graph, zero_diagonal: &[bool]) -> Option<Vec<usize>>
             order.push(partner[v]);
         }
     }
+    let mut matched = vec![false; n];
+    for &c in partner.iter().filter(|&&c| c != usize::MAX) {
+        matched[c] = true;
+    }
     let mut unmatched: Vec<usize> = (0..n)
-        .filter(|&v| zero_diagonal[v] && !partner.contains(&v))
+        .filter(|&v| zero_diagonal[v] && !matched[v])
         .collect();
     unmatched.sort_by_key(|&v| rank[v]);
     order.extend(unmatched);
