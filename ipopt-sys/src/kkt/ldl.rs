@@ -318,7 +318,9 @@ impl Factor {
             }
             let terms = (sym.n - top + 1) as f64;
             let rel = tol.unwrap_or(PIVOT_ROUNDING_FACTOR * terms * f64::EPSILON);
-            if !(dk.abs() > rel * magnitude) || !dk.is_finite() {
+            // Written so that a NaN pivot or magnitude is refused too.
+            let trusted = dk.is_finite() && dk.abs() > rel * magnitude;
+            if !trusted {
                 return Err(FactorError::UntrustedPivot {
                     column: k,
                     pivot: dk,
@@ -382,8 +384,8 @@ impl Factor {
                 }
             }
         }
-        for j in 0..n {
-            v[j] /= self.d[j];
+        for (vj, dj) in v.iter_mut().zip(&self.d) {
+            *vj /= dj;
         }
         for j in (0..n).rev() {
             let start = sym.lp[j];
@@ -434,11 +436,11 @@ fn max_abs(v: &[f64]) -> f64 {
 fn symmetric_norm_inf(sym: &Symbolic, cx: &[f64], work: &mut [f64]) -> f64 {
     work.iter_mut().for_each(|v| *v = 0.0);
     for j in 0..sym.n {
-        for p in sym.cp[j]..sym.cp[j + 1] {
-            let i = sym.ci[p];
-            work[j] += cx[p].abs();
+        let column = sym.cp[j]..sym.cp[j + 1];
+        for (&i, &v) in sym.ci[column.clone()].iter().zip(&cx[column]) {
+            work[j] += v.abs();
             if i != j {
-                work[i] += cx[p].abs();
+                work[i] += v.abs();
             }
         }
     }
