@@ -206,39 +206,39 @@ fn n160_systems_match_mumps_inertia_and_solve() {
 
 #[test]
 fn last_p0_system_is_accepted_with_mumps_inertia() {
-    // At the last P0 iteration one pivot cancels to 2.3e-13 of its terms: a
-    // fixed 1e-12 tolerance refused it; it is still 30 times its rounding
-    // bound (10·m·ε), so it is accepted, with MUMPS's inertia.
+    // At the last P0 iteration one pivot cancels to 2.3e-13 of its terms;
+    // it is still 30 times its rounding bound (10·m·ε), so it is accepted
+    // as a 1×1 pivot, with MUMPS's inertia.
     let d = fixture("p0-n160-iter17");
     let mut solver = analyse(&fixture("p0-n160-iter00"));
     assert_eq!(solver.factor(&d.values), Ok(d.mumps_negative));
     solve_dumped_rhs(&d, &mut solver);
+    // With a fixed 1e-12 tolerance that pivot is refused as a 1×1 pivot
+    // and taken as a 2×2 one instead: the same inertia.
     let mut strict = analyse(&fixture("p0-n160-iter00"));
     strict.set_pivot_tolerance(1e-12);
-    assert!(matches!(
-        strict.factor(&d.values),
-        Err(FactorError::UntrustedPivot { .. })
-    ));
+    assert_eq!(strict.factor(&d.values), Ok(d.mumps_negative));
+    assert!(strict.two_by_two_pivots() >= 1);
+    assert_eq!(solver.two_by_two_pivots(), 0);
 }
 
 #[test]
-fn zero_primal_diagonals_after_the_analysis_are_refused_not_guessed() {
+fn zero_primal_diagonals_after_the_analysis_take_a_2x2_pivot() {
     // P0's first Newton matrix has 321 primal rows whose Hessian and Σ
     // entries are exactly zero; the ordering (made on iteration 0, where they
-    // were not) meets one as an exactly zero 1×1 pivot. MUMPS factorises it
-    // with 2×2 pivots: the known limitation of 1×1 pivots, answered by the
-    // fallback, never by a guessed inertia.
+    // were not) meets one as an exactly zero 1×1 pivot. It is paired with its
+    // etree parent into a 2×2 pivot; the inertia is MUMPS's (2574).
     let first = fixture("p0-n160-iter00");
     let d = fixture("p0-n160-iter01");
     let mut solver = analyse(&first);
-    match solver.factor(&d.values) {
-        Err(FactorError::UntrustedPivot { pivot, .. }) => assert_eq!(pivot, 0.0),
-        other => panic!("expected a refusal, got {other:?}"),
-    }
     assert_eq!((d.mumps_info, d.mumps_negative), (0, 2574));
-    // The same solver still factorises the next iteration's matrix.
+    assert_eq!(solver.factor(&d.values), Ok(2574));
+    assert!(solver.two_by_two_pivots() > 0);
+    solve_dumped_rhs(&d, &mut solver);
+    // The same solver factorises the next iterations' matrices too.
     let next = fixture("p0-n160-iter10");
     assert_eq!(solver.factor(&next.values), Ok(next.mumps_negative));
+    solve_dumped_rhs(&next, &mut solver);
 }
 
 #[test]

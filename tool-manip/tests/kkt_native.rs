@@ -44,9 +44,11 @@ fn p0_same_optimum_and_iterations_on_both_solvers() {
     assert_eq!(m.kkt.factorizations, 0);
     assert_eq!(n.kkt.solver, KktSolver::Native);
     assert_eq!(n.kkt.analyses, 1, "{:?}", n.kkt);
-    // Most factorisations are native; MUMPS does exactly the fallbacks.
-    assert!(n.kkt.factorizations > 3 * n.kkt.fallbacks(), "{:?}", n.kkt);
-    assert_eq!(n.mumps_factorizations, n.kkt.fallbacks(), "{n:?}");
+    // Every factorisation is native (iteration 1's zero primal rows take
+    // a 2×2 pivot): MUMPS neither analyses nor factorises.
+    assert_eq!(n.kkt.fallbacks(), 0, "{:?}", n.kkt);
+    assert_eq!((n.mumps_analyses, n.mumps_factorizations), (0, 0), "{n:?}");
+    assert_eq!(n.kkt.factorizations, m.mumps_factorizations, "{n:?}");
     assert_eq!(n.kkt.inertia_mismatches, 0);
     for (a, b) in mumps.knots.iter().zip(&native.knots) {
         for (x, y) in a.iter().zip(b) {
@@ -100,10 +102,8 @@ fn mpc_steps_same_objectives_on_both_solvers() {
         let kkt = &b.stats.as_ref().unwrap().kkt;
         assert_eq!(kkt.solver, KktSolver::Native);
         assert_eq!(kkt.inertia_mismatches, 0, "step {k}");
-        // Measured: the cold first step hands one factorisation (its first
-        // Newton matrix, like P0's) to MUMPS, the warm steps none.
-        let allowed = if b.warm_started { 0 } else { 1 };
-        assert!(kkt.fallbacks() <= allowed, "step {k}: {kkt:?}");
+        // Measured: no MPC factorisation, cold or warm, needs MUMPS.
+        assert_eq!(kkt.fallbacks(), 0, "step {k}: {kkt:?}");
         reused += kkt.analyses_reused;
     }
     // The warm steps re-solve the same structure: its analysis is kept.

@@ -206,6 +206,12 @@ pub struct Factor {
     x: Vec<f64>,
     b: Vec<f64>,
     r: Vec<f64>,
+    /// block[k]: pivots k and k+1 form one 2×2 block [[d_k, off_k], [off_k,
+    /// d_k+1]] (L(k+1, k) is then stored as 0); stash holds a row's w_k
+    /// until w_k+1 is known.
+    block: Vec<bool>,
+    off: Vec<f64>,
+    stash: Vec<f64>,
     negative: usize,
     norm_inf: f64,
     /// Fixed relative tolerance replacing the rounding bound (measurements).
@@ -237,6 +243,9 @@ impl Factor {
             x: vec![0.0; n],
             b: vec![0.0; n],
             r: vec![0.0; n],
+            block: vec![false; n],
+            off: vec![0.0; n],
+            stash: vec![0.0; n],
             negative: 0,
             norm_inf: 0.0,
             pivot_tol: None,
@@ -247,6 +256,11 @@ impl Factor {
     /// measurements and tests).
     pub fn set_pivot_tolerance(&mut self, tol: f64) {
         self.pivot_tol = Some(tol);
+    }
+
+    /// 2×2 pivots in the last factorisation.
+    pub fn two_by_two_pivots(&self) -> usize {
+        self.block.iter().filter(|&&b| b).count()
     }
 
     /// Number of negative pivots (= negative eigenvalues, by Sylvester's law,
@@ -277,6 +291,9 @@ impl Factor {
             &mut self.lnz,
         );
         let (li, lx, d) = (&mut self.li, &mut self.lx, &mut self.d);
+        let (block, off, stash) = (&mut self.block, &mut self.off, &mut self.stash);
+        block.iter_mut().for_each(|b| *b = false);
+        let mut previous_magnitude = 0.0f64;
         for k in 0..sym.n {
             y[k] = 0.0;
             let mut top = sym.n;
@@ -298,29 +315,59 @@ impl Factor {
                     pattern[top] = pattern[len];
                 }
             }
+            let second_of_block = k > 0 && block[k - 1];
             let mut dk = y[k];
             let mut magnitude = dk.abs();
             y[k] = 0.0;
             for &i in &pattern[top..sym.n] {
-                let yi = y[i];
+                let wi = y[i];
                 y[i] = 0.0;
                 let start = sym.lp[i];
                 let end = start + lnz[i];
                 for p in start..end {
-                    y[li[p]] -= lx[p] * yi;
+                    y[li[p]] -= lx[p] * wi;
                 }
-                let l_ki = yi / d[i];
-                dk -= l_ki * yi;
-                magnitude += (l_ki * yi).abs();
+                if block[i] {
+                    if i + 1 == k {
+                        // Row k closes the block: its coupling to i is
+                        // the block's off-diagonal, not an L entry.
+                        off[i] = wi;
+                        li[end] = k;
+                        lx[end] = 0.0;
+                        lnz[i] += 1;
+                    } else {
+                        stash[i] = wi; // completed at i + 1, i's parent
+                    }
+                    continue;
+                }
+                if i > 0 && block[i - 1] {
+                    // [l_k,i-1, l_k,i] = [w_i-1, w_i] D_block⁻¹.
+                    let (a, b, c) = (d[i - 1], off[i - 1], d[i]);
+                    let det = a * c - b * b;
+                    let w0 = stash[i - 1];
+                    let l0 = (c * w0 - b * wi) / det;
+                    let l1 = (a * wi - b * w0) / det;
+                    let end0 = sym.lp[i - 1] + lnz[i - 1];
+                    li[end0] = k;
+                    lx[end0] = l0;
+                    lnz[i - 1] += 1;
+                    li[end] = k;
+                    lx[end] = l1;
+                    lnz[i] += 1;
+                    dk -= l0 * w0 + l1 * wi;
+                    magnitude += (l0 * w0).abs() + (l1 * wi).abs();
+                    continue;
+                }
+                let l_ki = wi / d[i];
+                dk -= l_ki * wi;
+                magnitude += (l_ki * wi).abs();
                 li[end] = k;
                 lx[end] = l_ki;
                 lnz[i] += 1;
             }
             let terms = (sym.n - top + 1) as f64;
             let rel = tol.unwrap_or(PIVOT_ROUNDING_FACTOR * terms * f64::EPSILON);
-            // Written so that a NaN pivot or magnitude is refused too.
-            let trusted = dk.is_finite() && dk.abs() > rel * magnitude;
-            if !trusted {
+            if !(dk.is_finite() && magnitude.is_finite()) {
                 return Err(FactorError::UntrustedPivot {
                     column: k,
                     pivot: dk,
@@ -328,9 +375,51 @@ impl Factor {
                 });
             }
             d[k] = dk;
+            if second_of_block {
+                // The 2×2 block's determinant must keep more than its
+                // rounding bound (each entry's error ≲ rel · its magnitude).
+                let (a, b) = (d[k - 1], off[k - 1]);
+                let det = a * dk - b * b;
+                let bound = rel
+                    * (a.abs() * magnitude + previous_magnitude * dk.abs() + 2.0 * b * b)
+                    + rel * rel * previous_magnitude * magnitude;
+                if !(det.is_finite() && det.abs() > bound) {
+                    return Err(FactorError::UntrustedPivot {
+                        column: k,
+                        pivot: det,
+                        magnitude: bound,
+                    });
+                }
+                // Eigenvalue signs of [[a, b], [b, dk]].
+                self.negative += if det < 0.0 {
+                    1
+                } else if a + dk < 0.0 {
+                    2
+                } else {
+                    0
+                };
+                previous_magnitude = magnitude;
+                continue;
+            }
+            let trusted = dk.abs() > rel * magnitude;
+            if !trusted {
+                // A 2×2 block with its etree parent, if that is the next
+                // pivot (so row k+1 couples to k); else refused.
+                if k + 1 < sym.n && sym.parent[k] == k + 1 {
+                    block[k] = true;
+                    previous_magnitude = magnitude;
+                    continue;
+                }
+                return Err(FactorError::UntrustedPivot {
+                    column: k,
+                    pivot: dk,
+                    magnitude,
+                });
+            }
             if dk < 0.0 {
                 self.negative += 1;
             }
+            previous_magnitude = magnitude;
         }
         Ok(())
     }
@@ -384,8 +473,19 @@ impl Factor {
                 }
             }
         }
-        for (vj, dj) in v.iter_mut().zip(&self.d) {
-            *vj /= dj;
+        let mut j = 0;
+        while j < n {
+            if self.block[j] {
+                let (a, b, c) = (self.d[j], self.off[j], self.d[j + 1]);
+                let det = a * c - b * b;
+                let (v0, v1) = (v[j], v[j + 1]);
+                v[j] = (c * v0 - b * v1) / det;
+                v[j + 1] = (a * v1 - b * v0) / det;
+                j += 2;
+            } else {
+                v[j] /= self.d[j];
+                j += 1;
+            }
         }
         for j in (0..n).rev() {
             let start = sym.lp[j];

@@ -63,6 +63,11 @@ impl KktSolver {
         self.factor.set_pivot_tolerance(tol);
     }
 
+    /// 2×2 pivots taken in the last factorisation.
+    pub fn two_by_two_pivots(&self) -> usize {
+        self.factor.two_by_two_pivots()
+    }
+
     pub fn dim(&self) -> usize {
         self.symbolic.dim()
     }
@@ -74,5 +79,60 @@ impl KktSolver {
     /// Nonzeros of L below the diagonal.
     pub fn factor_nonzeros(&self) -> usize {
         self.symbolic.factor_nonzeros()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lower-triangle triplets (1-based) of a dense symmetric matrix.
+    fn triplets(a: &[&[f64]]) -> (Vec<i32>, Vec<i32>, Vec<f64>) {
+        let (mut r, mut c, mut v) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, row) in a.iter().enumerate() {
+            for (j, &x) in row.iter().enumerate().take(i + 1) {
+                r.push(i as i32 + 1);
+                c.push(j as i32 + 1);
+                v.push(x);
+            }
+        }
+        (r, c, v)
+    }
+
+    #[test]
+    fn zero_pivot_with_its_parent_becomes_a_2x2_pivot() {
+        // [[0, 2], [2, 0]]: eigenvalues ±2; no 1×1 pivot order exists.
+        let (r, c, v) = triplets(&[&[0.0, 2.0], &[2.0, 0.0]]);
+        let mut s = KktSolver::analyse(2, &r, &c, &v).unwrap();
+        assert_eq!(s.factor(&v), Ok(1));
+        assert_eq!(s.two_by_two_pivots(), 1);
+        let mut x = [4.0, 2.0];
+        assert!(s.solve(&mut x).converged);
+        assert!(
+            (x[0] - 1.0).abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15,
+            "{x:?}"
+        );
+        // [[-3, 1], [1, -1]] (both eigenvalues negative) needs no block.
+        let (r, c, v) = triplets(&[&[-3.0, 1.0], &[1.0, -1.0]]);
+        let mut s = KktSolver::analyse(2, &r, &c, &v).unwrap();
+        assert_eq!(s.factor(&v), Ok(2));
+        assert_eq!(s.two_by_two_pivots(), 0);
+    }
+
+    #[test]
+    fn singular_2x2_block_is_refused() {
+        // [[0, 0], [0, 0]] plus structure: no trustworthy block.
+        let (r, c, _) = triplets(&[&[0.0, 1.0], &[1.0, 0.0]]);
+        let zeros = vec![0.0; r.len()];
+        let mut s = KktSolver::analyse(2, &r, &c, &zeros).unwrap();
+        assert!(matches!(
+            s.factor(&zeros),
+            Err(FactorError::UntrustedPivot { .. })
+        ));
+        // Rank one: [[1, 1], [1, 1]] (1×1 pivot 1, then 0 refused; no
+        // parent after the last pivot).
+        let (r, c, v) = triplets(&[&[1.0, 1.0], &[1.0, 1.0]]);
+        let mut s = KktSolver::analyse(2, &r, &c, &v).unwrap();
+        assert!(s.factor(&v).is_err());
     }
 }
