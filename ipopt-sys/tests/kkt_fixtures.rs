@@ -213,13 +213,15 @@ fn last_p0_system_is_accepted_with_mumps_inertia() {
     let mut solver = analyse(&fixture("p0-n160-iter00"));
     assert_eq!(solver.factor(&d.values), Ok(d.mumps_negative));
     solve_dumped_rhs(&d, &mut solver);
-    // With a fixed 1e-12 tolerance that pivot is refused as a 1×1 pivot
-    // and taken as a 2×2 one instead: the same inertia.
+    assert_eq!(solver.two_by_two_pivots(), 0);
+    // A fixed 1e-12 tolerance refuses it; a cancelled (not exactly zero)
+    // pivot is never turned into a 2×2 block, so it goes to MUMPS.
     let mut strict = analyse(&fixture("p0-n160-iter00"));
     strict.set_pivot_tolerance(1e-12);
-    assert_eq!(strict.factor(&d.values), Ok(d.mumps_negative));
-    assert!(strict.two_by_two_pivots() >= 1);
-    assert_eq!(solver.two_by_two_pivots(), 0);
+    assert!(matches!(
+        strict.factor(&d.values),
+        Err(FactorError::UntrustedPivot { .. })
+    ));
 }
 
 #[test]

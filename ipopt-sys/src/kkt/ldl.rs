@@ -293,6 +293,7 @@ impl Factor {
         let (li, lx, d) = (&mut self.li, &mut self.lx, &mut self.d);
         let (block, off, stash) = (&mut self.block, &mut self.off, &mut self.stash);
         block.iter_mut().for_each(|b| *b = false);
+        let mut any_block = false;
         let mut previous_magnitude = 0.0f64;
         for k in 0..sym.n {
             y[k] = 0.0;
@@ -319,51 +320,34 @@ impl Factor {
             let mut dk = y[k];
             let mut magnitude = dk.abs();
             y[k] = 0.0;
-            for &i in &pattern[top..sym.n] {
-                let wi = y[i];
-                y[i] = 0.0;
-                let start = sym.lp[i];
-                let end = start + lnz[i];
-                for p in start..end {
-                    y[li[p]] -= lx[p] * wi;
-                }
-                if block[i] {
-                    if i + 1 == k {
-                        // Row k closes the block: its coupling to i is
-                        // the block's off-diagonal, not an L entry.
-                        off[i] = wi;
-                        li[end] = k;
-                        lx[end] = 0.0;
-                        lnz[i] += 1;
-                    } else {
-                        stash[i] = wi; // completed at i + 1, i's parent
+            // Until the first 2×2 pivot (usually: never) the plain 1×1 loop.
+            if !any_block {
+                for &i in &pattern[top..sym.n] {
+                    let wi = y[i];
+                    y[i] = 0.0;
+                    let start = sym.lp[i];
+                    let end = start + lnz[i];
+                    for p in start..end {
+                        y[li[p]] -= lx[p] * wi;
                     }
-                    continue;
-                }
-                if i > 0 && block[i - 1] {
-                    // [l_k,i-1, l_k,i] = [w_i-1, w_i] D_block⁻¹.
-                    let (a, b, c) = (d[i - 1], off[i - 1], d[i]);
-                    let det = a * c - b * b;
-                    let w0 = stash[i - 1];
-                    let l0 = (c * w0 - b * wi) / det;
-                    let l1 = (a * wi - b * w0) / det;
-                    let end0 = sym.lp[i - 1] + lnz[i - 1];
-                    li[end0] = k;
-                    lx[end0] = l0;
-                    lnz[i - 1] += 1;
+                    let l_ki = wi / d[i];
+                    dk -= l_ki * wi;
+                    magnitude += (l_ki * wi).abs();
                     li[end] = k;
-                    lx[end] = l1;
+                    lx[end] = l_ki;
                     lnz[i] += 1;
-                    dk -= l0 * w0 + l1 * wi;
-                    magnitude += (l0 * w0).abs() + (l1 * wi).abs();
-                    continue;
                 }
-                let l_ki = wi / d[i];
-                dk -= l_ki * wi;
-                magnitude += (l_ki * wi).abs();
-                li[end] = k;
-                lx[end] = l_ki;
-                lnz[i] += 1;
+            } else {
+                let rows = Rows { li, lx, lnz, y };
+                let blocks = Blocks {
+                    block,
+                    off,
+                    stash,
+                    d,
+                };
+                let (dd, dm) = eliminate_with_blocks(sym, k, &pattern[top..sym.n], rows, blocks);
+                dk -= dd;
+                magnitude += dm;
             }
             let terms = (sym.n - top + 1) as f64;
             let rel = tol.unwrap_or(PIVOT_ROUNDING_FACTOR * terms * f64::EPSILON);
@@ -403,10 +387,16 @@ impl Factor {
             }
             let trusted = dk.abs() > rel * magnitude;
             if !trusted {
-                // A 2×2 block with its etree parent, if that is the next
-                // pivot (so row k+1 couples to k); else refused.
-                if k + 1 < sym.n && sym.parent[k] == k + 1 {
+                // An exactly zero pivot (a row with nothing eliminated
+                // before it, e.g. a primal row whose Hessian and Σ entries
+                // vanished) takes a 2×2 block with its etree parent, if
+                // that is the next pivot (so row k+1 couples to k). A pivot
+                // lost to cancellation is refused: taking those as blocks
+                // too changed Ipopt's path (catalogue iterations +6 %,
+                // +27 % with grasp.moment_max_nm=0.045).
+                if dk == 0.0 && k + 1 < sym.n && sym.parent[k] == k + 1 {
                     block[k] = true;
+                    any_block = true;
                     previous_magnitude = magnitude;
                     continue;
                 }
@@ -520,6 +510,84 @@ impl Factor {
             r_norm / scale
         }
     }
+}
+
+/// The factor's row arrays, for `eliminate_with_blocks`.
+struct Rows<'a> {
+    li: &'a mut [usize],
+    lx: &'a mut [f64],
+    lnz: &'a mut [usize],
+    y: &'a mut [f64],
+}
+
+/// The pivots and the 2×2 block state, for `eliminate_with_blocks`.
+struct Blocks<'a> {
+    block: &'a mut [bool],
+    off: &'a mut [f64],
+    stash: &'a mut [f64],
+    d: &'a mut [f64],
+}
+
+/// Row k of L once a 2×2 pivot exists (kept out of the plain 1×1 loop,
+/// which it would slow down by a sixth): returns the amount to subtract
+/// from d_k and to add to its magnitude.
+#[cold]
+#[inline(never)]
+fn eliminate_with_blocks(
+    sym: &Symbolic,
+    k: usize,
+    pattern: &[usize],
+    r: Rows<'_>,
+    b: Blocks<'_>,
+) -> (f64, f64) {
+    let (mut dd, mut magnitude) = (0.0, 0.0);
+    for &i in pattern {
+        let wi = r.y[i];
+        r.y[i] = 0.0;
+        let start = sym.lp[i];
+        let end = start + r.lnz[i];
+        for p in start..end {
+            r.y[r.li[p]] -= r.lx[p] * wi;
+        }
+        if b.block[i] {
+            if i + 1 == k {
+                // Row k closes the block: its coupling to i is the block's
+                // off-diagonal, not an L entry.
+                b.off[i] = wi;
+                r.li[end] = k;
+                r.lx[end] = 0.0;
+                r.lnz[i] += 1;
+            } else {
+                b.stash[i] = wi; // completed at i + 1, i's parent
+            }
+            continue;
+        }
+        if i > 0 && b.block[i - 1] {
+            // [l_k,i-1, l_k,i] = [w_i-1, w_i] D_block⁻¹.
+            let (a, o, c) = (b.d[i - 1], b.off[i - 1], b.d[i]);
+            let det = a * c - o * o;
+            let w0 = b.stash[i - 1];
+            let l0 = (c * w0 - o * wi) / det;
+            let l1 = (a * wi - o * w0) / det;
+            let end0 = sym.lp[i - 1] + r.lnz[i - 1];
+            r.li[end0] = k;
+            r.lx[end0] = l0;
+            r.lnz[i - 1] += 1;
+            r.li[end] = k;
+            r.lx[end] = l1;
+            r.lnz[i] += 1;
+            dd += l0 * w0 + l1 * wi;
+            magnitude += (l0 * w0).abs() + (l1 * wi).abs();
+            continue;
+        }
+        let l_ki = wi / b.d[i];
+        dd += l_ki * wi;
+        magnitude += (l_ki * wi).abs();
+        r.li[end] = k;
+        r.lx[end] = l_ki;
+        r.lnz[i] += 1;
+    }
+    (dd, magnitude)
 }
 
 #[derive(Clone, Copy)]
