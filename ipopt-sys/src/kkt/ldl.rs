@@ -294,6 +294,7 @@ impl Factor {
         let (block, off, stash) = (&mut self.block, &mut self.off, &mut self.stash);
         block.iter_mut().for_each(|b| *b = false);
         let mut any_block = false;
+        let mut negative = 0usize;
         let mut previous_magnitude = 0.0f64;
         for k in 0..sym.n {
             y[k] = 0.0;
@@ -316,7 +317,7 @@ impl Factor {
                     pattern[top] = pattern[len];
                 }
             }
-            let second_of_block = k > 0 && block[k - 1];
+            let second_of_block = any_block && block[k - 1];
             let mut dk = y[k];
             let mut magnitude = dk.abs();
             y[k] = 0.0;
@@ -375,7 +376,7 @@ impl Factor {
                     });
                 }
                 // Eigenvalue signs of [[a, b], [b, dk]].
-                self.negative += if det < 0.0 {
+                negative += if det < 0.0 {
                     1
                 } else if a + dk < 0.0 {
                     2
@@ -407,10 +408,11 @@ impl Factor {
                 });
             }
             if dk < 0.0 {
-                self.negative += 1;
+                negative += 1;
             }
             previous_magnitude = magnitude;
         }
+        self.negative = negative;
         Ok(())
     }
 
