@@ -40,7 +40,7 @@ fn table2_with_two_trials_writes_json_and_markdown() {
     let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
     assert_eq!(
         md.lines()
-            .filter(|l| l.starts_with("| Disturbance"))
+            .filter(|l| l.starts_with("| Disturbance") && l.contains('/'))
             .count(),
         7,
         "{md}"

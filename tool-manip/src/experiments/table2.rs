@@ -161,7 +161,7 @@ pub enum Table2Error {
     /// A row index outside [`CELL_NAMES`].
     UnknownCell(usize),
     /// A row's disturbance is invalid (e.g. the Disturbance 2 knock out of range).
-    Disturbance(String),
+    Disturbance(crate::simulation::DisturbanceError),
     /// Jobs without an outcome (merging incomplete shards).
     Missing {
         missing: usize,
@@ -194,7 +194,14 @@ impl fmt::Display for Table2Error {
     }
 }
 
-impl std::error::Error for Table2Error {}
+impl std::error::Error for Table2Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Disturbance(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 pub struct Table2Config {
     pub scenario: Scenario,
@@ -246,8 +253,9 @@ impl Table2Config {
         let all = cells(self.d2_knock_n);
         for &i in &self.cells {
             let cell = all.get(i).ok_or(Table2Error::UnknownCell(i))?;
-            trial_config(&self.scenario, self.base_seed, &cell.disturbances)
-                .map_err(|e| Table2Error::Disturbance(e.to_string()))?;
+            for spec in &cell.disturbances {
+                parse_disturbance(spec, &self.scenario).map_err(Table2Error::Disturbance)?;
+            }
         }
         Ok(())
     }
