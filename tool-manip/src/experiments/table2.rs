@@ -496,28 +496,12 @@ fn collect(
 /// Table II as Markdown: one row per disturbance, the controllers side by
 /// side, k/N with the 95 % interval.
 pub fn table2_markdown(t: &Table2) -> String {
-    let columns = t.controllers.len().max(1);
-    let mut out = String::from("| disturbance |");
-    for name in &t.controllers {
-        out.push_str(&format!(" {} |", name.replace('-', " ")));
-    }
-    out.push_str("\n|---|");
-    out.push_str(&"---|".repeat(t.controllers.len()));
-    out.push('\n');
-    for row in t.results.chunks(columns) {
-        let cell = |r: &CellResult| {
-            format!(
-                "{}/{} [{:.2}, {:.2}]",
-                r.successes, r.trials, r.interval_95.0, r.interval_95.1
-            )
-        };
-        let label = format!("{}: {}", row[0].cell.group, row[0].cell.label);
-        out.push_str(&format!("| {label} |"));
-        for r in row {
-            out.push_str(&format!(" {} |", cell(r)));
-        }
-        out.push('\n');
-    }
+    let mut out = markdown_rows(t, |r| {
+        format!(
+            "{}/{} [{:.2}, {:.2}]",
+            r.successes, r.trials, r.interval_95.0, r.interval_95.1
+        )
+    });
     out.push_str(&format!(
         "\n{} seeded, parameter-randomised trials per cell (seeds {}..{}); success = no failure flag and |θ_O(T) − θ_O,g| < 5°; [a, b] = Wilson 95 % interval. Disturbance 2 = knock on the tool for 0.5 s, 5 cm behind the tip: {:.2} N at 40 s, {:.2} N at 150 s (calibrated: the smallest knock whose nominal open-loop run slips the grasp by more than 2°). Disturbance 2 on the object = a 0.5 s push at B away from the tool: {:.2} N at 40 s, {:.2} N at 150 s (the smallest pushes, in 0.05 N steps, that fail the nominal open loop).\n",
         t.trials_per_cell,
@@ -542,10 +526,29 @@ pub fn table2_markdown(t: &Table2) -> String {
 /// 95 % band θ̂_O ± 1.96σ holds the true θ_O (about 0.95 when σ is honest), and the
 /// smallest trial's share.
 fn coverage_markdown(t: &Table2) -> String {
+    let table = markdown_rows(t, |r| {
+        let v: Vec<f64> = r
+            .outcomes
+            .iter()
+            .map(|o| o.estimator_band_coverage)
+            .filter(|c| c.is_finite())
+            .collect();
+        if v.is_empty() {
+            return "–".to_owned();
+        }
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let low = v.iter().copied().fold(f64::INFINITY, f64::min);
+        format!("{mean:.2} ({low:.2})")
+    });
+    format!(
+        "\nEstimator 95 % band coverage, mean (lowest trial) over each cell's trials:\n\n{table}"
+    )
+}
+
+/// A Markdown table: a row per disturbance, a column per controller, `cell` of each result.
+fn markdown_rows(t: &Table2, cell: impl Fn(&CellResult) -> String) -> String {
     let columns = t.controllers.len().max(1);
-    let mut out = String::from(
-        "\nEstimator 95 % band coverage, mean (lowest trial) over each cell's trials:\n\n| disturbance |",
-    );
+    let mut out = String::from("| disturbance |");
     for name in &t.controllers {
         out.push_str(&format!(" {} |", name.replace('-', " ")));
     }
@@ -556,19 +559,7 @@ fn coverage_markdown(t: &Table2) -> String {
         let label = format!("{}: {}", row[0].cell.group, row[0].cell.label);
         out.push_str(&format!("| {label} |"));
         for r in row {
-            let v: Vec<f64> = r
-                .outcomes
-                .iter()
-                .map(|o| o.estimator_band_coverage)
-                .filter(|c| c.is_finite())
-                .collect();
-            if v.is_empty() {
-                out.push_str(" – |");
-                continue;
-            }
-            let mean = v.iter().sum::<f64>() / v.len() as f64;
-            let low = v.iter().copied().fold(f64::INFINITY, f64::min);
-            out.push_str(&format!(" {mean:.2} ({low:.2}) |"));
+            out.push_str(&format!(" {} |", cell(r)));
         }
         out.push('\n');
     }
