@@ -313,7 +313,7 @@ pub struct ClosedLoopController {
     held: Option<GripperCommand>,
     last: Option<SolveRecord>,
     /// The true state at the oracle's last solve.
-    oracle: Option<MpcMeasurement>,
+    oracle_last_solve: Option<MpcMeasurement>,
     oracle_enabled: bool,
 }
 
@@ -370,7 +370,7 @@ impl ClosedLoopController {
             tactile: VecDeque::new(),
             held: None,
             last: None,
-            oracle: None,
+            oracle_last_solve: None,
             oracle_enabled: options.oracle,
         })
     }
@@ -536,7 +536,7 @@ fn status_text(status: &MpcStatus) -> String {
 impl ClosedLoopController {
     /// Whether the true state has moved since the oracle's last solve.
     fn oracle_moved(&self, sensed: &Sensed<'_>) -> bool {
-        let (Some(last), Some(t)) = (self.oracle, sensed.truth) else {
+        let (Some(last), Some(t)) = (self.oracle_last_solve, sensed.truth) else {
             return false;
         };
         (t.theta_o_rad - last.theta_o_rad).abs() > ORACLE_REPLAN_RAD
@@ -577,7 +577,7 @@ impl Controller for ClosedLoopController {
                     .flatten();
                 self.held = Some(clamped.unwrap_or(step.command));
                 if self.oracle_enabled {
-                    self.oracle = Some(m);
+                    self.oracle_last_solve = Some(m);
                     self.next_solve_s = time_s + self.period_s;
                 }
             }
