@@ -420,7 +420,7 @@ pub struct ManArgs {
     pub command: Option<ManPage>,
 }
 
-/// Commands that have their own man page (tool-manip-<command>(1)).
+/// Commands that have their own man page (`tool-manip-<command>(1)`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ManPage {
     Plan,

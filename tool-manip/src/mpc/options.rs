@@ -20,7 +20,7 @@ pub const MAX_MPC_HORIZON_KNOTS: usize = 1000;
 pub struct MpcOptions {
     /// N: knots z_{t+1}..z_{t+N} in the horizon (160 → an 80 s lookahead at 0.5 s).
     pub horizon_knots: usize,
-    /// Δt: MPC period and knot spacing [R14].
+    /// Δt: MPC period and knot spacing \[R14\].
     pub period_s: f64,
     /// q_M: weight of (θ_O,k − θ̄_O,k)² [1/rad²]. q_M ≫ r, or the force cost makes θ_O lag.
     pub q_m: f64,

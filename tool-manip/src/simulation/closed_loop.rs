@@ -148,7 +148,7 @@ pub struct ClosedLoopOptions {
     /// The oracle diagnostic (never a real controller): the MPC is fed the plant's true
     /// state ([`super::Sensed::truth`], the trial must set `TrialConfig::oracle`) instead
     /// of the estimate and the sensors, and re-plans at once (at the next plant step)
-    /// whenever that state has moved since the last solve ([`ORACLE_REPLAN_RAD`]), besides
+    /// whenever that state has moved 0.1° since the last solve (`ORACLE_REPLAN_RAD`), besides
     /// its period. What better sensing and a faster reaction could buy this MPC at most.
     /// (Interpolating the first interval as well was tried: with re-plans every 0.25 s it
     /// lets the feed-forward force run the box ahead of the plan and lose it.)
