@@ -211,11 +211,7 @@ fn robust_variant_survives_a_d2_knock_that_the_paper_closed_loop_loses() {
     let robust = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
     assert!(robust.summary.success, "{:?}", robust.summary);
     // It is the knock that it survives: the in-grasp rotation stays small.
-    let max_theta_s = robust
-        .rows
-        .iter()
-        .map(|r| r.theta_s_rad.abs())
-        .fold(0.0, f64::max);
+    let max_theta_s = max_in_grasp_rotation_rad(&robust);
     assert!(
         max_theta_s < 3f64.to_radians(),
         "{}",
@@ -235,11 +231,7 @@ fn oracle_recovers_a_d2_knock_that_slips_the_grasp() {
     assert!(!c.oracle, "only the oracle's own runs see the truth");
     let oracle = run_controller(&s, &p, &c, ControllerKind::Oracle).unwrap();
     assert!(oracle.summary.success, "{:?}", oracle.summary);
-    let max_theta_s = oracle
-        .rows
-        .iter()
-        .map(|r| r.theta_s_rad.abs())
-        .fold(0.0, f64::max);
+    let max_theta_s = max_in_grasp_rotation_rad(&oracle);
     assert!(
         max_theta_s > 4f64.to_radians(),
         "{}",
@@ -253,4 +245,12 @@ fn oracle_recovers_a_d2_knock_that_slips_the_grasp() {
             .count()
     };
     assert!(solves(40.0, 41.0) > 2, "re-plans during the knock");
+}
+
+/// The largest |θ_S| over a trial's rows.
+fn max_in_grasp_rotation_rad(r: &tool_manip::simulation::TrialResult) -> f64 {
+    r.rows
+        .iter()
+        .map(|row| row.theta_s_rad.abs())
+        .fold(0.0, f64::max)
 }
