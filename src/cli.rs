@@ -211,7 +211,8 @@ pub enum Controller {
     Paper,
     /// This project's closed loop (the default): the paper's, with the MPC's grasp moment
     /// bounded by ½ m_max (0.0445 N·m for P0) before the balance angle and by 0.002 N·m
-    /// past it (the offline plan unchanged). docs/table2.md has what it wins and loses; the
+    /// past it, and a re-plan at the next plant step when the GelSlim's θ_S moves 0.6°
+    /// (the offline plan unchanged). docs/table2.md has what it wins and loses; the
     /// --mpc-* and --transient-* flags change it further.
     ClosedLoop,
     /// A diagnostic, not a controller: `closed-loop` fed the plant's true state (no sensor
@@ -272,6 +273,18 @@ pub struct RobustArgs {
     /// towards the tip (0 ≤ mm ≤ 20, default 0 = just hold).
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub transient_press_mm: Option<f64>,
+    /// Re-plan at once (at the next 20 Hz plant step, with a fresh estimate) when the
+    /// GelSlim's θ_S, the median of its last 0.1 s, has moved more than DEG degrees since
+    /// the last MPC solve (`closed-loop`'s default: 0.6; 0 = off).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub slip_trigger_deg: Option<f64>,
+    /// Least time between an MPC solve and a triggered re-plan (s, 0.05-0.5, default 0.1).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub slip_trigger_interval_s: Option<f64>,
+    /// A triggered re-plan uses the latest periodic estimate instead of running the
+    /// estimator first.
+    #[arg(long)]
+    pub slip_trigger_no_estimate: bool,
 }
 
 #[derive(Debug, Args)]

@@ -3,7 +3,7 @@
 use tool_manip::experiments::{
     check_closed_loop, ControllerKind, CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS,
 };
-use tool_manip::simulation::{ClosedLoopOptions, TransientGate};
+use tool_manip::simulation::{ClosedLoopOptions, SlipTrigger, TransientGate};
 
 use crate::cli::{Controller, RobustArgs};
 use crate::error::CliError;
@@ -32,6 +32,9 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.transient_slow_scale.is_some()
         || a.transient_slow_steps.is_some()
         || a.transient_press_mm.is_some()
+        || a.slip_trigger_deg.is_some()
+        || a.slip_trigger_interval_s.is_some()
+        || a.slip_trigger_no_estimate
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
@@ -159,8 +162,40 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
             "{flag} needs the transient gate (--transient-gate-deg > 0)"
         )));
     }
+    apply_slip_trigger(&mut o, a)?;
     check_closed_loop(&o).map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(o)
+}
+
+/// The `--slip-trigger-*` flags (validated with the options; the library names the field).
+fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), CliError> {
+    if let Some(deg) = a.slip_trigger_deg {
+        if !(deg.is_finite() && deg >= 0.0) {
+            return Err(invalid("--slip-trigger-deg", deg, "must be finite and ≥ 0"));
+        }
+        o.slip_trigger = (deg > 0.0).then(|| SlipTrigger {
+            threshold_rad: deg.to_radians(),
+            ..o.slip_trigger.unwrap_or_default()
+        });
+    }
+    let given = a.slip_trigger_interval_s.is_some() || a.slip_trigger_no_estimate;
+    match o.slip_trigger.as_mut() {
+        Some(t) => {
+            if let Some(s) = a.slip_trigger_interval_s {
+                t.min_interval_s = s;
+            }
+            if a.slip_trigger_no_estimate {
+                t.refresh_estimate = false;
+            }
+        }
+        None if given => {
+            return Err(CliError::InvalidInput(
+                "--slip-trigger-interval-s and --slip-trigger-no-estimate need the slip trigger (--slip-trigger-deg > 0)".to_owned(),
+            ))
+        }
+        None => {}
+    }
+    Ok(())
 }
 
 /// A rate flag inside the library's [`CLOSED_LOOP_RATE_HZ`] (checked here first because the

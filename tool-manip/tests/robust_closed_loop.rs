@@ -8,7 +8,7 @@ use tool_manip::mpc::{MpcNlp, MpcOptions};
 use tool_manip::planner::{plan, PlannerOptions};
 use tool_manip::plant::randomized;
 use tool_manip::scenario::Scenario;
-use tool_manip::simulation::{ClosedLoopOptions, TransientGate, TrialConfig};
+use tool_manip::simulation::{ClosedLoopOptions, SlipTrigger, TransientGate, TrialConfig};
 
 fn mpc_error(options: MpcOptions) -> String {
     match MpcNlp::new(&Scenario::p0(), &options) {
@@ -253,4 +253,77 @@ fn max_in_grasp_rotation_rad(r: &tool_manip::simulation::TrialResult) -> f64 {
         .iter()
         .map(|row| row.theta_s_rad.abs())
         .fold(0.0, f64::max)
+}
+
+/// Table II's Disturbance 2 at 150 s (the calibrated −1.10 N knock), seed 6: the box is
+/// past its balance angle and the tool holds it back; the knock slips the grasp and B.
+/// Without the slip trigger the 2 Hz loop's next solve comes too late and the pivot slips
+/// at 150.75 s; with it the loop re-plans within 0.1-0.2 s of the slip showing on the
+/// GelSlim, off the 0.5 s grid, and reaches the goal.
+#[test]
+fn slip_trigger_replans_at_once_and_saves_a_late_knock() {
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let c = tool_manip::experiments::d2_knock_trial(&s, 6, 150.0, -1.10).unwrap();
+    let recommended = ClosedLoopOptions::recommended();
+    assert_eq!(recommended.slip_trigger, Some(SlipTrigger::default()));
+    let untriggered = ClosedLoopOptions {
+        slip_trigger: None,
+        ..recommended.clone()
+    };
+    let late = run_closed_loop(&s, &p, &c, &untriggered).unwrap();
+    assert!(!late.summary.success, "{:?}", late.summary);
+    let failed_at = late.summary.failure_time_s.unwrap();
+    assert!((150.0..151.0).contains(&failed_at), "{:?}", late.summary);
+    let triggered = run_closed_loop(&s, &p, &c, &recommended).unwrap();
+    assert!(triggered.summary.success, "{:?}", triggered.summary);
+    let off_grid: Vec<f64> = triggered
+        .rows
+        .iter()
+        .filter(|r| r.ctrl_iterations.is_some())
+        // A row ends its plant step; the solve was made at the step's start.
+        .map(|r| r.t_s - c.plant.step_s)
+        .filter(|t| (t * 2.0 - (t * 2.0).round()).abs() > 1e-6)
+        .collect();
+    assert!(
+        off_grid.iter().any(|t| (150.0..150.6).contains(t)),
+        "a triggered re-plan during the knock: {off_grid:?}"
+    );
+    // Quiet stretches never trigger: off-grid solves only follow the knock.
+    assert!(off_grid.iter().all(|&t| t > 150.0), "{off_grid:?}");
+}
+
+#[test]
+fn bad_slip_trigger_options_name_the_field() {
+    let base = SlipTrigger::default();
+    for (trigger, field) in [
+        (
+            SlipTrigger {
+                threshold_rad: 0.0,
+                ..base
+            },
+            "slip_trigger.threshold_rad",
+        ),
+        (
+            SlipTrigger {
+                window_s: f64::NAN,
+                ..base
+            },
+            "slip_trigger.window_s",
+        ),
+        (
+            SlipTrigger {
+                min_interval_s: 1.0,
+                ..base
+            },
+            "slip_trigger.min_interval_s",
+        ),
+    ] {
+        let options = ClosedLoopOptions {
+            slip_trigger: Some(trigger),
+            ..ClosedLoopOptions::recommended()
+        };
+        let e = options.validate().unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
 }

@@ -18,7 +18,9 @@ use crate::scenario::Scenario;
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::open_loop::OpenLoopController;
 use super::runner::ESTIMATOR_PERIOD_S;
+use super::slip_trigger::SlipTrigger;
 use crate::planner::Reference;
+use crate::sensors::TactileSample;
 
 /// Why closed-loop options or a controller were refused; names the field.
 #[derive(Debug)]
@@ -153,6 +155,9 @@ pub struct ClosedLoopOptions {
     /// (Interpolating the first interval as well was tried: with re-plans every 0.25 s it
     /// lets the feed-forward force run the box ahead of the plan and lose it.)
     pub oracle: bool,
+    /// Re-plan at the next plant step when the GelSlim's θ_S moves away from the last
+    /// solve's ([`SlipTrigger`]), besides the period.
+    pub slip_trigger: Option<SlipTrigger>,
 }
 
 /// The oracle re-plans once θ_O or θ_S has moved this much since its last solve.
@@ -165,6 +170,7 @@ impl Default for ClosedLoopOptions {
             transient_gate: None,
             estimator_period_s: ESTIMATOR_PERIOD_S,
             oracle: false,
+            slip_trigger: None,
         }
     }
 }
@@ -180,8 +186,10 @@ impl ClosedLoopOptions {
     /// suggested margin; m_max = 2 μ_C F_N r̄ of the nominal grasp, 0.089 N·m for P0) on the
     /// knots before the balance angle, and almost none (|m_G| ≤ 0.002 N·m) past it, where
     /// the tool holds the box back and a moment budget there lowers the normal force at B;
-    /// everything else as the paper. The offline plan is unchanged. Chosen from the
-    /// Disturbance 2 screens in docs/table2.md.
+    /// and a tactile slip trigger ([`SlipTrigger::default`]: θ_S moving 0.6° from the last
+    /// solve's re-plans at the next plant step with a fresh estimate), which saves the
+    /// late pushes that the 2 Hz loop answers too late. Everything else as the paper; the
+    /// offline plan is unchanged. Chosen from the Disturbance 2 screens in docs/table2.md.
     pub fn recommended() -> Self {
         let grasp = crate::plant::PlantConfig::default();
         let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
@@ -191,6 +199,7 @@ impl ClosedLoopOptions {
                 restoring_moment_max_nm: Some(RECOMMENDED_RESTORING_MOMENT_NM),
                 ..MpcOptions::default()
             },
+            slip_trigger: Some(SlipTrigger::default()),
             ..Self::default()
         }
     }
@@ -240,6 +249,19 @@ impl ClosedLoopOptions {
         if self.oracle {
             parts.push("oracle: the true state, re-planned on every change".to_owned());
         }
+        if let Some(t) = &self.slip_trigger {
+            parts.push(format!(
+                "re-plan when θ_S moves {:.2}° (median of {:.2} s, ≥ {:.2} s apart{})",
+                t.threshold_rad.to_degrees(),
+                t.window_s,
+                t.min_interval_s,
+                if t.refresh_estimate {
+                    ", fresh estimate"
+                } else {
+                    ""
+                }
+            ));
+        }
         parts.push(format!(
             "estimator every {:.2} s; solve budget {} iterations ({} cold){}",
             self.estimator_period_s,
@@ -258,6 +280,9 @@ impl ClosedLoopOptions {
         self.mpc.validate()?;
         if let Some(g) = &self.transient_gate {
             g.validate()?;
+        }
+        if let Some(t) = &self.slip_trigger {
+            t.validate()?;
         }
         let p = self.estimator_period_s;
         let rates = &crate::mpc::CLOSED_LOOP_RATE_HZ;
@@ -315,6 +340,14 @@ pub struct ClosedLoopController {
     /// The true state at the oracle's last solve.
     oracle_last_solve: Option<MpcMeasurement>,
     oracle_enabled: bool,
+    trigger: Option<SlipTrigger>,
+    /// The trigger has fired and the re-plan is still to be made.
+    trigger_pending: bool,
+    /// Time and θ_S of the last MPC solve.
+    last_solve: Option<(f64, f64)>,
+    /// θ_S medians use no reading captured before this (the last trigger's window), so a
+    /// re-plan after a slip sees the new θ_S, not a period's mix of old and new.
+    theta_s_since_s: f64,
 }
 
 impl ClosedLoopController {
@@ -346,6 +379,9 @@ impl ClosedLoopController {
         let period_s = options.mpc.period_s;
         let gate = options.transient_gate;
         let history_s = gate.map_or(period_s, |g| period_s.max(g.window_s + 0.15));
+        let history_s = options
+            .slip_trigger
+            .map_or(history_s, |t| history_s.max(t.window_s));
         let steady = options.mpc.deadline;
         let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)?;
         let steady_deadline = steady.filter(|&d| d < FIRST_SOLVE_BUDGET);
@@ -372,12 +408,16 @@ impl ClosedLoopController {
             last: None,
             oracle_last_solve: None,
             oracle_enabled: options.oracle,
+            trigger: options.slip_trigger,
+            trigger_pending: false,
+            last_solve: None,
+            theta_s_since_s: f64::NEG_INFINITY,
         })
     }
 
     /// Keeps the finite tactile readings of the last MPC period.
-    fn record_tactile(&mut self, sensed: &Sensed<'_>) {
-        let Some(t) = sensed.tactile.filter(|t| t.theta_s_rad.is_finite()) else {
+    fn record_tactile(&mut self, tactile: Option<TactileSample>) {
+        let Some(t) = tactile.filter(|t| t.theta_s_rad.is_finite()) else {
             return;
         };
         if self
@@ -397,10 +437,33 @@ impl ClosedLoopController {
         }
     }
 
-    /// Median θ_S of the readings of the last MPC period.
+    /// Median θ_S of the readings of the last MPC period (since the last trigger's window).
     fn theta_s_median_rad(&self) -> f64 {
         let now = self.tactile.back().map_or(0.0, |&(t, _)| t);
-        self.median_between(now - self.period_s, now).unwrap_or(0.0)
+        let from = (now - self.period_s).max(self.theta_s_since_s);
+        self.median_between(from, now).unwrap_or(0.0)
+    }
+
+    /// Checks the slip trigger against the newest readings; true once it has fired.
+    fn check_trigger(&mut self, time_s: f64) -> bool {
+        let (Some(t), Some((solved_at, solved_theta_s))) = (self.trigger, self.last_solve) else {
+            return false;
+        };
+        if self.trigger_pending {
+            return true;
+        }
+        let Some(&(now, _)) = self.tactile.back() else {
+            return false;
+        };
+        let window_start = now - t.window_s;
+        let Some(recent) = self.median_between(window_start + 1e-6, now) else {
+            return false;
+        };
+        if t.fires(time_s, recent, solved_theta_s, solved_at) {
+            self.trigger_pending = true;
+            self.theta_s_since_s = window_start;
+        }
+        self.trigger_pending
     }
 
     /// Median of the readings captured in (from, to].
@@ -545,10 +608,16 @@ impl ClosedLoopController {
 }
 
 impl Controller for ClosedLoopController {
+    fn wants_estimate(&mut self, time_s: f64, tactile: Option<TactileSample>) -> bool {
+        self.record_tactile(tactile);
+        self.check_trigger(time_s) && self.trigger.is_some_and(|t| t.refresh_estimate)
+    }
+
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand {
-        self.record_tactile(sensed);
+        self.record_tactile(sensed.tactile);
         let moved = self.oracle_enabled && self.oracle_moved(sensed);
-        if self.due(time_s) || moved {
+        let triggered = self.check_trigger(time_s);
+        if self.due(time_s) || moved || triggered {
             if let Some(m) = self.measurement(sensed) {
                 let scale = match self.gate {
                     Some(g) if self.slow_left > 0 => {
@@ -562,6 +631,8 @@ impl Controller for ClosedLoopController {
                     let _ = self.mpc.set_first_rate_scale(scale);
                 }
                 let step = self.mpc.step(time_s, m);
+                self.trigger_pending = false;
+                self.last_solve = Some((time_s, m.theta_s_rad));
                 if let Some(d) = self.steady_deadline.take() {
                     // Validated with the options.
                     let _ = self.mpc.set_deadline(Some(d));

@@ -6,6 +6,7 @@ mod controller;
 mod disturbance;
 mod open_loop;
 mod runner;
+mod slip_trigger;
 
 pub use crate::planner::Reference;
 pub use closed_loop::{ClosedLoopController, ClosedLoopError, ClosedLoopOptions, TransientGate};
@@ -19,3 +20,4 @@ pub use runner::{
     run_open_loop, run_trial, TrialConfig, TrialError, TrialResult, TrialRow, TrialSummary,
     ESTIMATOR_PERIOD_S, MAX_TRIAL_S, SUCCESS_TOLERANCE_RAD,
 };
+pub use slip_trigger::SlipTrigger;

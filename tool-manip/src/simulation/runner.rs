@@ -356,23 +356,30 @@ impl Perception {
     fn update(&mut self, time_s: f64, true_theta_o: f64, failed: bool) -> Option<&Estimate> {
         if time_s + 1e-9 >= self.next_update_s {
             self.next_update_s += self.period_s;
-            if let Some(e) = self.last_encoder {
-                let m = Measurement {
-                    time_s,
-                    p_s_m: [e.pose[0], e.pose[1]],
-                    theta_g_rad: e.pose[2],
-                    theta_s_rad: self.last_tactile.map_or(f64::NAN, |t| t.theta_s_rad),
-                };
-                if let Ok(est) = self.estimator.push(&m, &self.tool) {
-                    if !failed {
-                        let error = est.theta_o_rad - true_theta_o;
-                        self.errors.push((error, est.theta_o_std_rad));
-                        self.slip_flagged |= est.slip_detected;
-                    }
-                }
-            }
+            self.run_estimator(time_s, true_theta_o, failed);
         }
         self.estimator.estimate()
+    }
+
+    /// Feeds the newest readings to the estimator (at its period, or when the controller
+    /// asks for a fresh estimate); errors are kept for the coverage until a failure.
+    fn run_estimator(&mut self, time_s: f64, true_theta_o: f64, failed: bool) {
+        let Some(e) = self.last_encoder else {
+            return;
+        };
+        let m = Measurement {
+            time_s,
+            p_s_m: [e.pose[0], e.pose[1]],
+            theta_g_rad: e.pose[2],
+            theta_s_rad: self.last_tactile.map_or(f64::NAN, |t| t.theta_s_rad),
+        };
+        if let Ok(est) = self.estimator.push(&m, &self.tool) {
+            if !failed {
+                let error = est.theta_o_rad - true_theta_o;
+                self.errors.push((error, est.theta_o_std_rad));
+                self.slip_flagged |= est.slip_detected;
+            }
+        }
     }
 }
 
@@ -415,6 +422,7 @@ pub fn run_trial<'a>(
     let mut rows = Vec::with_capacity(steps);
     let mut reduced = 0;
     let mut last_report = None;
+    let mut failed = false;
     for k in 0..steps {
         let t = k as f64 * c.plant.step_s;
         if c.stop.as_ref().is_some_and(StopToken::is_stopped) {
@@ -425,6 +433,10 @@ pub fn run_trial<'a>(
             .pulses()
             .filter_map(|p| p.external_force(t, theta_t))
             .collect();
+        if controller.wants_estimate(t, perception.last_tactile) {
+            let true_theta_o = plant.state().q[OBJECT + 2];
+            perception.run_estimator(t, true_theta_o, failed);
+        }
         let sensed = Sensed {
             estimate: perception.estimator.estimate(),
             encoder: perception.last_encoder,
@@ -441,11 +453,10 @@ pub fn run_trial<'a>(
         reduced += report.solver_reduced_accuracy as usize;
         let t_end = report.time_s;
         let failure = monitor.observe(&report, reference.theta_o_rad(t_end), goal);
+        failed |= failure.is_some();
         perception.observe(t_end, &report);
         let true_theta_o = report.q[OBJECT + 2];
-        let estimate = perception
-            .update(t_end, true_theta_o, failure.is_some())
-            .cloned();
+        let estimate = perception.update(t_end, true_theta_o, failed).cloned();
         let mut r = row(
             &report,
             &c.plant_scenario,

@@ -1,0 +1,120 @@
+//! A tactile slip trigger (issue 10 part 5): the GelSlim reads θ_S at 30 Hz, the MPC
+//! re-plans at 2 Hz. When θ_S moves away from the value the last MPC solve used, the
+//! closed loop re-plans at the next plant step (with a fresh estimate) instead of waiting
+//! up to one period: after a knock late in the task the box is lost about 0.1 s after the
+//! slip becomes visible.
+
+use super::closed_loop::ClosedLoopError;
+
+/// When a tactile reading forces an MPC re-plan. A change is measured between the median
+/// of the readings of the last `window_s` and the θ_S of the last MPC solve, so one noisy
+/// sample (σ_S = 0.2°) does not trigger.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlipTrigger {
+    /// A change of θ_S above this since the last solve triggers a re-plan (rad, > 0).
+    pub threshold_rad: f64,
+    /// The median of the readings of this span is compared (s, in [1/30, 0.5]).
+    pub window_s: f64,
+    /// At least this long between a solve and a triggered re-plan (s, ≥ the 0.05 s plant
+    /// step), so a slip in progress is followed at a bounded rate.
+    pub min_interval_s: f64,
+    /// Run the tactile estimator before a triggered re-plan (else it uses the latest
+    /// periodic estimate, up to a period old).
+    pub refresh_estimate: bool,
+}
+
+impl Default for SlipTrigger {
+    fn default() -> Self {
+        Self {
+            threshold_rad: 0.6f64.to_radians(),
+            window_s: 0.1,
+            min_interval_s: 0.1,
+            refresh_estimate: true,
+        }
+    }
+}
+
+impl SlipTrigger {
+    /// Range checks; the error names the field.
+    pub fn validate(&self) -> Result<(), ClosedLoopError> {
+        let bad =
+            |field: &'static str, reason: String| Err(ClosedLoopError::Invalid { field, reason });
+        let deg = self.threshold_rad.to_degrees();
+        if !(deg.is_finite() && (0.05..=10.0).contains(&deg)) {
+            return bad(
+                "slip_trigger.threshold_rad",
+                format!("{deg}° must be in [0.05°, 10°]"),
+            );
+        }
+        if !(self.window_s.is_finite() && (1.0 / 30.0 - 1e-9..=0.5).contains(&self.window_s)) {
+            return bad(
+                "slip_trigger.window_s",
+                format!("{} must be in [1/30, 0.5] s", self.window_s),
+            );
+        }
+        let i = self.min_interval_s;
+        if !(i.is_finite() && (0.05 - 1e-9..=0.5).contains(&i)) {
+            return bad(
+                "slip_trigger.min_interval_s",
+                format!("{i} must be in [0.05, 0.5] s"),
+            );
+        }
+        Ok(())
+    }
+
+    /// Whether θ_S (`recent_rad`, the median of the last window) has moved from the
+    /// last solve's `solved_rad`, solved at `solved_at_s`, enough to re-plan at `time_s`.
+    pub fn fires(&self, time_s: f64, recent_rad: f64, solved_rad: f64, solved_at_s: f64) -> bool {
+        time_s + 1e-9 >= solved_at_s + self.min_interval_s
+            && (recent_rad - solved_rad).abs() > self.threshold_rad
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fires_on_a_large_change_after_the_interval_only() {
+        let t = SlipTrigger::default();
+        let big = 1.0f64.to_radians();
+        assert!(t.fires(10.1, big, 0.0, 10.0));
+        assert!(!t.fires(10.05, big, 0.0, 10.0), "too soon after the solve");
+        assert!(!t.fires(10.5, 0.5f64.to_radians(), 0.0, 10.0), "below 0.6°");
+        assert!(t.fires(10.5, -big, 0.0, 10.0), "either sign");
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let cases = [
+            (
+                SlipTrigger {
+                    threshold_rad: f64::NAN,
+                    ..SlipTrigger::default()
+                },
+                "slip_trigger.threshold_rad",
+            ),
+            (
+                SlipTrigger {
+                    window_s: 0.01,
+                    ..SlipTrigger::default()
+                },
+                "slip_trigger.window_s",
+            ),
+            (
+                SlipTrigger {
+                    min_interval_s: 0.0,
+                    ..SlipTrigger::default()
+                },
+                "slip_trigger.min_interval_s",
+            ),
+        ];
+        for (trigger, field) in cases {
+            match trigger.validate() {
+                Err(ClosedLoopError::Invalid { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{field}: {other:?}"),
+            }
+        }
+        assert!(SlipTrigger::default().validate().is_ok());
+    }
+}
