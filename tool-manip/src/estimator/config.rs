@@ -36,6 +36,16 @@ pub struct EstimatorConfig {
     /// Slip is flagged when the recent whitened residual exceeds this many σ (MODEL.md \[R13\];
     /// for the isotropic model: RMS residual > this × `measurement_std_m`).
     pub slip_threshold_sigma: f64,
+    /// A contact event (a knock, a push that lifts the box off the tip, B landing elsewhere
+    /// on the tip face) is declared when the fitted θ_O changes by more than this between
+    /// two accepted samples (the task moves it about 0.2° per 0.5 s sample), or θ_S steps by
+    /// more than this (the median of three readings against the median of the five before).
+    pub contact_event_rad: f64,
+    /// σ of where B sits on the tip face after a contact event (m, ≥ 0; 0 = no doubt): the
+    /// fit assumes a fixed contact point, so from the event on θ̂_O's variance gets
+    /// (σ_d / |r̂_O|)² on top of the covariance. A uniform position on the 10 mm face is
+    /// 5 mm / √3.
+    pub contact_offset_std_m: f64,
 }
 
 impl Default for EstimatorConfig {
@@ -55,6 +65,8 @@ impl Default for EstimatorConfig {
             max_iterations: 20,
             tolerance: 1e-8,
             slip_threshold_sigma: 3.0,
+            contact_event_rad: 0.75_f64.to_radians(),
+            contact_offset_std_m: 5.0e-3 / 3f64.sqrt(),
         }
     }
 }
@@ -73,6 +85,8 @@ impl EstimatorConfig {
         non_negative("tool_angle_std_rad", self.tool_angle_std_rad)?;
         positive("tolerance", self.tolerance)?;
         positive("slip_threshold_sigma", self.slip_threshold_sigma)?;
+        positive("contact_event_rad", self.contact_event_rad)?;
+        non_negative("contact_offset_std_m", self.contact_offset_std_m)?;
         if self.max_iterations == 0 {
             return Err(EstimatorError::invalid(
                 "max_iterations",

@@ -49,6 +49,10 @@ pub struct Estimate {
     /// else 1. The covariance alone assumes the model is right and would claim ±0.1° while
     /// the tip has slid centimetres along the box.
     pub std_inflation: f64,
+    /// Time of the first contact event ([`super::EstimatorConfig::contact_event_rad`])
+    /// since construction or reset; from then on `theta_o_std_rad` includes the doubt
+    /// about where B sits on the tip face.
+    pub contact_event_s: Option<f64>,
 }
 
 /// Everything [`Estimate::from_fit`] needs besides the fit itself.
@@ -57,6 +61,9 @@ pub(crate) struct Bookkeeping {
     pub skipped: usize,
     pub iterations: usize,
     pub slip_threshold_sigma: f64,
+    pub contact_event_s: Option<f64>,
+    /// σ_d of B's position on the tip face after a contact event (m).
+    pub contact_offset_std_m: f64,
 }
 
 impl Estimate {
@@ -82,15 +89,22 @@ impl Estimate {
         } else {
             f64::INFINITY
         };
+        // An offset d of B along the tip face moves p̄_B by d, about |d| / |r_O| in θ_O.
+        let doubt_rad = if book.contact_event_s.is_some() {
+            book.contact_offset_std_m / shared[0].hypot(shared[1])
+        } else {
+            0.0
+        };
         Self {
             time_s: problem.samples[last].time_s,
             theta_o_rad: angles_rad[last],
-            theta_o_std_rad: inflation * theta_std,
+            theta_o_std_rad: (inflation * theta_std).hypot(doubt_rad),
             size_m: [shared[0], shared[1]],
             size_std_m: [inflation * shared_std[0], inflation * shared_std[1]],
             pivot_m: [shared[2], problem.floor_height_m],
             pivot_x_std_m: inflation * shared_std[2],
             std_inflation: inflation,
+            contact_event_s: book.contact_event_s,
             rms_residual_m,
             residual_sigma,
             samples: book.samples,

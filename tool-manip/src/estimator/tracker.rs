@@ -1,6 +1,7 @@
 //! The online estimator: keeps the sample history (or window), warm-starts each fit from
 //! the previous one and packages the result.
 
+use std::collections::VecDeque;
 use std::f64::consts::{PI, TAU};
 
 use nalgebra::Vector2;
@@ -31,6 +32,9 @@ pub struct TactileEstimator {
     estimate: Option<Estimate>,
     accepted: usize,
     skipped: usize,
+    /// θ_S of the latest accepted samples, oldest first (at most [`THETA_S_EVENT_SAMPLES`]).
+    recent_theta_s_rad: VecDeque<f64>,
+    contact_event_s: Option<f64>,
 }
 
 impl TactileEstimator {
@@ -58,6 +62,8 @@ impl TactileEstimator {
             estimate: None,
             accepted: 0,
             skipped: 0,
+            recent_theta_s_rad: VecDeque::with_capacity(THETA_S_EVENT_SAMPLES + 1),
+            contact_event_s: None,
         })
     }
 
@@ -86,7 +92,27 @@ impl TactileEstimator {
         self.samples.push(sample);
         self.angles_rad.push(theta_rad);
         self.accepted += 1;
-        Ok(self.refit())
+        let previous = self
+            .estimate
+            .as_ref()
+            .map(|e| (e.theta_o_rad, e.theta_o_std_rad));
+        let theta_s_step = self.theta_s_step(m.theta_s_rad);
+        self.refit();
+        // Where the geometry pins θ_O poorly its estimate moves more between samples: a
+        // jump must also be large against the previous σ.
+        let theta_o_event = match (previous, self.estimate.as_ref()) {
+            (Some((theta, std)), Some(e)) => {
+                let jump = (e.theta_o_rad - theta).abs();
+                jump > self.config.contact_event_rad && jump > THETA_O_EVENT_SIGMAS * std
+            }
+            _ => false,
+        };
+        if self.contact_event_s.is_none() && (theta_s_step || theta_o_event) {
+            // Refit so that the estimate carries the event and its doubt.
+            self.contact_event_s = Some(m.time_s);
+            return Ok(self.refit());
+        }
+        self.estimate.as_ref().ok_or(EstimatorError::NoEstimate)
     }
 
     /// The latest estimate, `None` before the first usable sample.
@@ -111,6 +137,24 @@ impl TactileEstimator {
         self.estimate = None;
         self.accepted = 0;
         self.skipped = 0;
+        self.recent_theta_s_rad.clear();
+        self.contact_event_s = None;
+    }
+
+    /// Records θ_S; true when the median of the latest three readings lies more than the
+    /// event threshold from the median of the five before them: a step of the grasp, not
+    /// noise (σ_S = 0.2° puts the medians' difference at 0.18°, so 0.75° is 4 σ).
+    fn theta_s_step(&mut self, theta_s_rad: f64) -> bool {
+        let recent = &mut self.recent_theta_s_rad;
+        recent.push_back(theta_s_rad);
+        if recent.len() > THETA_S_EVENT_SAMPLES {
+            recent.pop_front();
+        }
+        if recent.len() < THETA_S_EVENT_SAMPLES {
+            return false;
+        }
+        let (before, latest) = recent.make_contiguous().split_at(THETA_S_EVENT_SAMPLES - 3);
+        (median(latest) - median(before)).abs() > self.config.contact_event_rad
     }
 
     fn skip(&mut self) -> Result<&Estimate, EstimatorError> {
@@ -169,6 +213,8 @@ impl TactileEstimator {
             skipped: self.skipped,
             iterations,
             slip_threshold_sigma: self.config.slip_threshold_sigma,
+            contact_event_s: self.contact_event_s,
+            contact_offset_std_m: self.config.contact_offset_std_m,
         };
         let estimate = Estimate::from_fit(
             &problem,
@@ -179,6 +225,19 @@ impl TactileEstimator {
         );
         self.estimate.insert(estimate)
     }
+}
+
+/// A θ̂_O jump is a contact event only if it also exceeds this many σ of the previous
+/// estimate (noise-only histories jump up to 4.5 σ where σ is large).
+const THETA_O_EVENT_SIGMAS: f64 = 6.0;
+
+/// θ_S readings the step test looks at: five, then the latest three.
+const THETA_S_EVENT_SAMPLES: usize = 8;
+
+fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// Into [−π, π).

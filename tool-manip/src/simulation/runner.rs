@@ -217,6 +217,9 @@ pub struct TrialSummary {
     pub estimator_band_coverage: f64,
     /// Whether the estimator's slip monitor flagged slip at any update before a failure.
     pub estimator_slip_flagged: bool,
+    /// When the estimator first declared a contact event (its θ̂_O σ includes the doubt
+    /// about B's place on the tip face from then on), if it did.
+    pub estimator_contact_event_s: Option<f64>,
     pub estimator_updates: usize,
     pub plant_steps: usize,
     pub plant_solver_reduced_accuracy_steps: usize,
@@ -678,6 +681,10 @@ fn summarise(
         estimator_rms_error_rad: rms,
         estimator_band_coverage: coverage,
         estimator_slip_flagged: perception.slip_flagged,
+        estimator_contact_event_s: perception
+            .estimator
+            .estimate()
+            .and_then(|e| e.contact_event_s),
         estimator_updates: errors.len(),
         plant_steps: steps,
         plant_solver_reduced_accuracy_steps: reduced,
