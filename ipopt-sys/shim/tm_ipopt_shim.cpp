@@ -3,6 +3,7 @@
 
 #include <dlfcn.h>
 #include <stdint.h>
+#include <sys/resource.h>
 
 #include <cstdarg>
 #include <cstdio>
@@ -467,7 +468,10 @@ void mumps_call(DMUMPS_STRUC_C* id) {
 struct NativeState {
   DMUMPS_STRUC_C* id;
   void* handle;
-  uint64_t key;
+  // The analysed structure (compared whole at every job 1: a memcmp of
+  // 2 × nz ints is exact and about 20× cheaper than hashing them bytewise).
+  MUMPS_INT n, nz;
+  std::vector<MUMPS_INT> irn, jcn;
   bool mumps_current;
   bool native_factors;
   int negevals;
@@ -495,7 +499,8 @@ NativeState* native_for(DMUMPS_STRUC_C* id) {
   st = new NativeState();
   st->id = id;
   st->handle = NULL;
-  st->key = 0;
+  st->n = 0;
+  st->nz = 0;
   st->mumps_current = false;
   st->native_factors = false;
   st->negevals = 0;
@@ -551,11 +556,18 @@ bool ensure_mumps_analysis(NativeState* st) {
   return st->mumps_current;
 }
 
+// Whether st's native analysis is of id's current structure.
+bool same_structure(const NativeState* st, const DMUMPS_STRUC_C* id) {
+  if (st->handle == NULL || st->n != id->n || st->nz != id->nz) return false;
+  const size_t bytes = static_cast<size_t>(id->nz) * sizeof(MUMPS_INT);
+  return std::memcmp(&st->irn[0], id->irn, bytes) == 0 &&
+         std::memcmp(&st->jcn[0], id->jcn, bytes) == 0;
+}
+
 bool native_analyse(DMUMPS_STRUC_C* id) {
-  const uint64_t key = analysis_key(id);
   NativeState* st = native_for(id);
   st->native_factors = false;
-  if (st->handle != NULL && st->key == key) {
+  if (same_structure(st, id)) {
     ++g_kkt_reused;
     report_ok(id);
     return true;
@@ -572,7 +584,10 @@ bool native_analyse(DMUMPS_STRUC_C* id) {
   if (st->handle == NULL) return false;
   ++g_kkt_analyses;
   st->release_fn = g_backend.release;
-  st->key = key;
+  st->n = id->n;
+  st->nz = id->nz;
+  st->irn.assign(id->irn, id->irn + id->nz);
+  st->jcn.assign(id->jcn, id->jcn + id->nz);
   st->pivtol = id->cntl[0];
   st->rhs.assign(static_cast<size_t>(id->n), 0.0);
   report_ok(id);
@@ -663,6 +678,57 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
   }
   mumps_call(id);
 }
+
+// ---------------------------------------------------------------------------
+// Ipopt's CPU clocks. Ipopt 3.11.9's CpuTime() and SysTime() are each one
+// getrusage(RUSAGE_SELF), and every TimedTask reads both at its start and
+// end: about 150 calls per iteration, 1.5-2.5 µs each on the machines
+// measured (docs/kkt-solver.md), i.e. a tenth of an MPC warm step. These
+// definitions interpose libipopt's (its 311 call sites go through the PLT):
+// one getrusage serves both clocks until 0.1 ms of monotonic time has
+// passed, so a reading is the process's user (system) CPU time at most
+// 0.1 ms of wall time old. Ipopt uses them for its timing statistics,
+// SolveStats::cpu_time and max_cpu_time, never for the iterates.
+// TM_IPOPT_CPU_CLOCK=exact restores a getrusage per call (for A/B timing).
+namespace {
+
+const double kCpuClockRefreshS = 1e-4;
+
+bool exact_cpu_clock() {
+  static const bool exact = [] {
+    const char* v = std::getenv("TM_IPOPT_CPU_CLOCK");
+    return v != NULL && std::strcmp(v, "exact") == 0;
+  }();
+  return exact;
+}
+
+struct CpuClockSample {
+  double at_s = -1.0;
+  double user_s = 0.0;
+  double sys_s = 0.0;
+};
+
+const CpuClockSample& cpu_clock_sample() {
+  static thread_local CpuClockSample sample;
+  const double now = monotonic_s();
+  if (exact_cpu_clock() || sample.at_s < 0.0 || now - sample.at_s >= kCpuClockRefreshS) {
+    struct rusage usage;
+    getrusage(RUSAGE_SELF, &usage);
+    sample.user_s = static_cast<double>(usage.ru_utime.tv_sec) +
+                    1e-6 * static_cast<double>(usage.ru_utime.tv_usec);
+    sample.sys_s = static_cast<double>(usage.ru_stime.tv_sec) +
+                   1e-6 * static_cast<double>(usage.ru_stime.tv_usec);
+    sample.at_s = now;
+  }
+  return sample;
+}
+
+}  // namespace
+
+namespace Ipopt {
+Number CpuTime() { return cpu_clock_sample().user_s; }
+Number SysTime() { return cpu_clock_sample().sys_s; }
+}  // namespace Ipopt
 
 extern "C" void tm_kkt_use(const TmKktBackend* backend) {
   g_have_backend = backend != NULL && backend->analyse != NULL && backend->factor != NULL &&

@@ -5,7 +5,8 @@
 //! (per factorisation, per solve, analysis), MPC warm step times (p50, p95,
 //! max), iterations, and every fallback to MUMPS.
 //!
-//! `cargo bench -p tool-manip --bench kkt [-- ROUNDS [STEPS]]` (default 9 rounds, 40 steps).
+//! `cargo bench -p tool-manip --bench kkt [-- ROUNDS [STEPS]]` (default 9 rounds, 40 steps);
+//! `KKT_BENCH_ONLY=mumps|native` runs one solver only (for profiling).
 
 #![cfg_attr(test, allow(dead_code))]
 
@@ -25,6 +26,9 @@ fn ms(d: Duration) -> f64 {
 }
 
 fn quantile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
     let mut v = v.to_vec();
     v.sort_by(f64::total_cmp);
     let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
@@ -99,6 +103,12 @@ struct Warm {
     mismatches: usize,
     native_factor_ms: Vec<f64>,
     mumps_factor_ms: Vec<f64>,
+    /// Where a step's time went: our callbacks, the KKT solver (analysis,
+    /// factorisations, solves), and factorisations and solves per step.
+    callbacks_ms: Vec<f64>,
+    kkt_ms: Vec<f64>,
+    factorizations_per_step: Vec<f64>,
+    solves_per_step: Vec<f64>,
 }
 
 fn cold(s: &Scenario, name: &str, into: &mut Cold) -> Plan {
@@ -167,6 +177,19 @@ fn warm(s: &Scenario, p: &Plan, name: &str, steps: usize, into: &mut Warm) {
             let (native, mumps) = per_call(st);
             into.native_factor_ms.push(native);
             into.mumps_factor_ms.push(mumps);
+            let t = &st.timings;
+            let k = &st.kkt;
+            into.callbacks_ms.push(ms(t.callbacks));
+            into.kkt_ms.push(ms(t.mumps_analysis
+                + t.mumps_factorization
+                + t.mumps_solve
+                + k.analysis_time
+                + k.factorization_time
+                + k.solve_time));
+            into.factorizations_per_step
+                .push((k.factorizations + st.mumps_factorizations) as f64);
+            into.solves_per_step
+                .push((k.solves + st.mumps_solves) as f64);
         }
     }
 }
@@ -185,6 +208,8 @@ fn main() {
     let mut colds: Vec<Cold> = SOLVERS.iter().map(|_| Cold::default()).collect();
     let mut warms: Vec<Warm> = SOLVERS.iter().map(|_| Warm::default()).collect();
     let reference = plan(&s, &PlannerOptions::default()).expect("P0 plans");
+    // KKT_BENCH_ONLY=mumps|native runs one solver only (for profiling).
+    let only = std::env::var("KKT_BENCH_ONLY").ok();
     for round in 0..rounds {
         for i in 0..SOLVERS.len() {
             // Alternate which solver runs first in a round.
@@ -193,6 +218,9 @@ fn main() {
             } else {
                 SOLVERS.len() - 1 - i
             };
+            if only.as_deref().is_some_and(|o| o != SOLVERS[which]) {
+                continue;
+            }
             cold(&s, SOLVERS[which], &mut colds[which]);
             warm(&s, &reference, SOLVERS[which], steps, &mut warms[which]);
         }
@@ -237,6 +265,21 @@ fn main() {
             "         per factorisation: native calls {:.3} ms, MUMPS calls {:.3} ms",
             median(&w.native_factor_ms),
             median(&w.mumps_factor_ms),
+        );
+        let rest: Vec<f64> = w
+            .step_ms
+            .iter()
+            .zip(&w.callbacks_ms)
+            .zip(&w.kkt_ms)
+            .map(|((s, c), k)| s - c - k)
+            .collect();
+        println!(
+            "         step p50 split: callbacks {:.2} ms, KKT {:.2} ms, rest (Ipopt, shim) {:.2} ms | per step p50: {} factorisations, {} solves",
+            median(&w.callbacks_ms),
+            median(&w.kkt_ms),
+            median(&rest),
+            median(&w.factorizations_per_step),
+            median(&w.solves_per_step),
         );
     }
     let cold_p50 = |k: usize| quantile(&colds[k].solve_ms, 0.5);

@@ -33,6 +33,8 @@ pub enum AnalysisError {
     IndexOutOfRange { entry: usize },
     /// The ordering failed (AMD rejected the pattern).
     Ordering,
+    /// The dimension or L's nonzeros do not fit the 32-bit indices.
+    TooLarge,
 }
 
 /// Why a numeric factorisation was refused (the caller uses MUMPS instead).
@@ -61,7 +63,15 @@ pub struct Symbolic {
     /// Triplet k → its slot in the compressed values.
     slot: Vec<usize>,
     parent: Vec<usize>,
+    /// Column pointers of L and L's row indices (column-wise, rows
+    /// ascending): the whole pattern, fixed by the structure.
     lp: Vec<usize>,
+    li: Vec<u32>,
+    /// Row k of L: (column i, slot of L(k, i) in `lx`) for i in
+    /// `row[rp[k]..rp[k + 1]]`, in the topological order the up-looking
+    /// factorisation needs (the order Davis's etree reach produces).
+    rp: Vec<usize>,
+    row: Vec<(u32, u32)>,
 }
 
 impl Symbolic {
@@ -134,6 +144,10 @@ impl Symbolic {
             cp[j + 1] = ci.len();
         }
         let (parent, lp) = elimination_tree(n, &cp, &ci);
+        if n > u32::MAX as usize || lp[n] > u32::MAX as usize {
+            return Err(AnalysisError::TooLarge);
+        }
+        let (li, rp, row) = row_patterns(n, &cp, &ci, &parent, &lp);
         Ok(Symbolic {
             n,
             perm,
@@ -143,6 +157,9 @@ impl Symbolic {
             slot,
             parent,
             lp,
+            li,
+            rp,
+            row,
         })
     }
 
@@ -191,27 +208,72 @@ fn elimination_tree(n: usize, cp: &[usize], ci: &[usize]) -> (Vec<usize>, Vec<us
     (parent, lp)
 }
 
+/// L's pattern and every row's reach (Davis's ldl_numeric traversal, done
+/// once here instead of in every factorisation): L(k, i) gets the next free
+/// slot of column i, so columns come out sorted by row.
+fn row_patterns(
+    n: usize,
+    cp: &[usize],
+    ci: &[usize],
+    parent: &[usize],
+    lp: &[usize],
+) -> (Vec<u32>, Vec<usize>, Vec<(u32, u32)>) {
+    let mut li = vec![0u32; lp[n]];
+    let mut next: Vec<usize> = lp[..n].to_vec();
+    let mut rp = vec![0usize; n + 1];
+    let mut row = Vec::with_capacity(lp[n]);
+    let mut flag = vec![NONE; n];
+    let mut pattern = vec![0usize; n];
+    for k in 0..n {
+        let mut top = n;
+        flag[k] = k;
+        for &r in &ci[cp[k]..cp[k + 1]] {
+            let mut i = r;
+            let mut len = 0;
+            while flag[i] != k {
+                pattern[len] = i;
+                len += 1;
+                flag[i] = k;
+                i = parent[i];
+            }
+            while len > 0 {
+                top -= 1;
+                len -= 1;
+                pattern[top] = pattern[len];
+            }
+        }
+        for &i in &pattern[top..n] {
+            let slot = next[i];
+            next[i] += 1;
+            li[slot] = k as u32;
+            row.push((i as u32, slot as u32));
+        }
+        rp[k + 1] = row.len();
+    }
+    debug_assert!((0..n).all(|i| next[i] == lp[i + 1]));
+    (li, rp, row)
+}
+
 /// Numeric factors and every work array, sized by the symbolic phase.
 pub struct Factor {
     /// Values of P A Pᵀ's upper triangle (kept for the residuals).
     cx: Vec<f64>,
-    li: Vec<usize>,
     lx: Vec<f64>,
     d: Vec<f64>,
-    lnz: Vec<usize>,
     y: Vec<f64>,
-    pattern: Vec<usize>,
-    flag: Vec<usize>,
     /// Solve work (permuted): solution, right-hand side, residual/correction.
     x: Vec<f64>,
     b: Vec<f64>,
     r: Vec<f64>,
     /// block[k]: pivots k and k+1 form one 2×2 block [[d_k, off_k], [off_k,
     /// d_k+1]] (L(k+1, k) is then stored as 0); stash holds a row's w_k
-    /// until w_k+1 is known.
+    /// (and the slot of its L entry) until w_k+1 is known.
     block: Vec<bool>,
     off: Vec<f64>,
-    stash: Vec<f64>,
+    stash: Vec<(f64, usize)>,
+    /// Whether `block` may hold a `true` (the last factorisation took the
+    /// 2×2-capable path), so that the next one clears it.
+    blocks_dirty: bool,
     negative: usize,
     norm_inf: f64,
     /// Fixed relative tolerance replacing the rounding bound (measurements).
@@ -227,25 +289,34 @@ pub struct SolveReport {
     pub converged: bool,
 }
 
+/// Why the 1×1-only loop stopped early.
+enum Stop {
+    /// Pivot k is exactly zero and may open a 2×2 block with k + 1 (its
+    /// row of L and d_k = 0 are stored); `magnitude` is its bracket.
+    Block {
+        k: usize,
+        negative: usize,
+        magnitude: f64,
+    },
+    Refused(FactorError),
+}
+
 impl Factor {
     pub fn new(sym: &Symbolic) -> Factor {
         let n = sym.n;
         let nl = sym.factor_nonzeros();
         Factor {
             cx: vec![0.0; sym.ci.len()],
-            li: vec![0; nl],
             lx: vec![0.0; nl],
             d: vec![0.0; n],
-            lnz: vec![0; n],
             y: vec![0.0; n],
-            pattern: vec![0; n],
-            flag: vec![0; n],
             x: vec![0.0; n],
             b: vec![0.0; n],
             r: vec![0.0; n],
             block: vec![false; n],
             off: vec![0.0; n],
-            stash: vec![0.0; n],
+            stash: vec![(0.0, 0); n],
+            blocks_dirty: false,
             negative: 0,
             norm_inf: 0.0,
             pivot_tol: None,
@@ -270,88 +341,122 @@ impl Factor {
     }
 
     /// Factorises the matrix whose triplet values (in the analysed order)
-    /// are `values`.
+    /// are `values`: a loop for 1×1 pivots only, and on the first exactly
+    /// zero pivot that can open a 2×2 block, the 2×2-capable loop from
+    /// there on (the rows before are the same in both).
     pub fn factor(&mut self, sym: &Symbolic, values: &[f64]) -> Result<(), FactorError> {
         debug_assert_eq!(values.len(), sym.slot.len());
+        self.negative = 0;
         self.cx.iter_mut().for_each(|v| *v = 0.0);
         for (&s, &v) in sym.slot.iter().zip(values) {
             self.cx[s] += v;
         }
-        if self.cx.iter().any(|v| !v.is_finite()) {
+        // A NaN or ∞ value makes the sum of |A|'s row sums non-finite.
+        let (norm, total) = symmetric_norm_inf(sym, &self.cx, &mut self.r);
+        if !total.is_finite() {
             return Err(FactorError::NotFinite);
         }
-        self.norm_inf = symmetric_norm_inf(sym, &self.cx, &mut self.r);
-        self.negative = 0;
-        let tol = self.pivot_tol;
-        let (cp, ci, cx) = (&sym.cp, &sym.ci, &self.cx);
-        let (y, pattern, flag, lnz) = (
-            &mut self.y,
-            &mut self.pattern,
-            &mut self.flag,
-            &mut self.lnz,
+        self.norm_inf = norm;
+        if self.blocks_dirty {
+            self.block.iter_mut().for_each(|b| *b = false);
+            self.blocks_dirty = false;
+        }
+        let negative = match self.rows_1x1(sym) {
+            Ok(negative) => negative,
+            Err(Stop::Refused(e)) => return Err(e),
+            Err(Stop::Block {
+                k,
+                negative,
+                magnitude,
+            }) => {
+                self.blocks_dirty = true;
+                self.block[k] = true;
+                self.rows_with_blocks(sym, k + 1, negative, magnitude)?
+            }
+        };
+        self.negative = negative;
+        Ok(())
+    }
+
+    /// Pivot test's relative factor for a pivot of `terms` terms.
+    fn rel(&self, terms: usize) -> f64 {
+        self.pivot_tol
+            .unwrap_or(PIVOT_ROUNDING_FACTOR * terms as f64 * f64::EPSILON)
+    }
+
+    /// Up-looking rows with 1×1 pivots, from row 0, over the precomputed
+    /// reach of every row; returns the number of negative pivots.
+    fn rows_1x1(&mut self, sym: &Symbolic) -> Result<usize, Stop> {
+        let n = sym.n;
+        let (cp, ci, lp, li) = (&sym.cp[..], &sym.ci[..], &sym.lp[..], &sym.li[..]);
+        let (cx, y, lx, d) = (
+            &self.cx[..],
+            &mut self.y[..],
+            &mut self.lx[..],
+            &mut self.d[..],
         );
-        let (li, lx, d) = (&mut self.li, &mut self.lx, &mut self.d);
-        let (block, off, stash) = (&mut self.block, &mut self.off, &mut self.stash);
-        block.iter_mut().for_each(|b| *b = false);
-        let mut any_block = false;
         let mut negative = 0usize;
-        let mut previous_magnitude = 0.0f64;
-        for k in 0..sym.n {
-            y[k] = 0.0;
-            let mut top = sym.n;
-            flag[k] = k;
-            lnz[k] = 0;
-            for p in cp[k]..cp[k + 1] {
-                let mut i = ci[p];
-                y[i] += cx[p];
-                let mut len = 0;
-                while flag[i] != k {
-                    pattern[len] = i;
-                    len += 1;
-                    flag[i] = k;
-                    i = sym.parent[i];
-                }
-                while len > 0 {
-                    top -= 1;
-                    len -= 1;
-                    pattern[top] = pattern[len];
-                }
+        for k in 0..n {
+            // Column k of the upper triangle: rows < k, then the diagonal.
+            let diag = cp[k + 1] - 1;
+            for p in cp[k]..diag {
+                y[ci[p]] = cx[p];
             }
-            let second_of_block = any_block && block[k - 1];
-            let mut dk = y[k];
+            let mut dk = cx[diag];
             let mut magnitude = dk.abs();
-            y[k] = 0.0;
-            // Until the first 2×2 pivot (usually: never) the plain 1×1 loop.
-            if !any_block {
-                for &i in &pattern[top..sym.n] {
-                    let wi = y[i];
-                    y[i] = 0.0;
-                    let start = sym.lp[i];
-                    let end = start + lnz[i];
-                    for p in start..end {
-                        y[li[p]] -= lx[p] * wi;
-                    }
-                    let l_ki = wi / d[i];
-                    dk -= l_ki * wi;
-                    magnitude += (l_ki * wi).abs();
-                    li[end] = k;
-                    lx[end] = l_ki;
-                    lnz[i] += 1;
+            let reach = &sym.row[sym.rp[k]..sym.rp[k + 1]];
+            for &(i, slot) in reach {
+                let (i, slot) = (i as usize, slot as usize);
+                let wi = y[i];
+                y[i] = 0.0;
+                let start = lp[i];
+                for (&r, &l) in li[start..slot].iter().zip(&lx[start..slot]) {
+                    y[r as usize] -= l * wi;
                 }
-            } else {
-                let rows = Rows { li, lx, lnz, y };
-                let blocks = Blocks {
-                    block,
-                    off,
-                    stash,
-                    d,
-                };
-                let (dd, dm) = eliminate_with_blocks(sym, k, &pattern[top..sym.n], rows, blocks);
-                dk -= dd;
-                magnitude += dm;
+                let l_ki = wi / d[i];
+                dk -= l_ki * wi;
+                magnitude += (l_ki * wi).abs();
+                lx[slot] = l_ki;
             }
-            let terms = (sym.n - top + 1) as f64;
-            let rel = tol.unwrap_or(PIVOT_ROUNDING_FACTOR * terms * f64::EPSILON);
+            d[k] = dk;
+            let rel = self
+                .pivot_tol
+                .unwrap_or(PIVOT_ROUNDING_FACTOR * (reach.len() + 1) as f64 * f64::EPSILON);
+            // Also false for a NaN or ∞ pivot or magnitude.
+            if !(dk.abs() > rel * magnitude) {
+                return Err(untrusted_or_block(sym, k, dk, magnitude, negative));
+            }
+            if dk < 0.0 {
+                negative += 1;
+            }
+        }
+        Ok(negative)
+    }
+
+    /// Rows `from..n` once a 2×2 block is open (block[from − 1], whose first
+    /// pivot's bracket is `previous_magnitude`); `negative` counts the
+    /// negative pivots of the rows before it.
+    fn rows_with_blocks(
+        &mut self,
+        sym: &Symbolic,
+        from: usize,
+        mut negative: usize,
+        mut previous_magnitude: f64,
+    ) -> Result<usize, FactorError> {
+        let n = sym.n;
+        for k in from..n {
+            let (cp, ci) = (&sym.cp[..], &sym.ci[..]);
+            let diag = cp[k + 1] - 1;
+            for p in cp[k]..diag {
+                self.y[ci[p]] = self.cx[p];
+            }
+            let mut dk = self.cx[diag];
+            let mut magnitude = dk.abs();
+            let reach = &sym.row[sym.rp[k]..sym.rp[k + 1]];
+            let (dd, dm) = self.eliminate_with_blocks(sym, k, reach);
+            dk -= dd;
+            magnitude += dm;
+            let rel = self.rel(reach.len() + 1);
             if !(dk.is_finite() && magnitude.is_finite()) {
                 return Err(FactorError::UntrustedPivot {
                     column: k,
@@ -359,11 +464,11 @@ impl Factor {
                     magnitude,
                 });
             }
-            d[k] = dk;
-            if second_of_block {
+            self.d[k] = dk;
+            if self.block[k - 1] {
                 // The 2×2 block's determinant must keep more than its
                 // rounding bound (each entry's error ≲ rel · its magnitude).
-                let (a, b) = (d[k - 1], off[k - 1]);
+                let (a, b) = (self.d[k - 1], self.off[k - 1]);
                 let det = a * dk - b * b;
                 let bound = rel
                     * (a.abs() * magnitude + previous_magnitude * dk.abs() + 2.0 * b * b)
@@ -386,34 +491,77 @@ impl Factor {
                 previous_magnitude = magnitude;
                 continue;
             }
-            let trusted = dk.abs() > rel * magnitude;
-            if !trusted {
-                // An exactly zero pivot (a row with nothing eliminated
-                // before it, e.g. a primal row whose Hessian and Σ entries
-                // vanished) takes a 2×2 block with its etree parent, if
-                // that is the next pivot (so row k+1 couples to k). A pivot
-                // lost to cancellation is refused: taking those as blocks
-                // too changed Ipopt's path (catalogue iterations +6 %,
-                // +27 % with grasp.moment_max_nm=0.045).
-                if dk == 0.0 && k + 1 < sym.n && sym.parent[k] == k + 1 {
-                    block[k] = true;
-                    any_block = true;
-                    previous_magnitude = magnitude;
-                    continue;
+            if !(dk.abs() > rel * magnitude) {
+                match untrusted_or_block(sym, k, dk, magnitude, negative) {
+                    Stop::Block { .. } => {
+                        self.block[k] = true;
+                        previous_magnitude = magnitude;
+                        continue;
+                    }
+                    Stop::Refused(e) => return Err(e),
                 }
-                return Err(FactorError::UntrustedPivot {
-                    column: k,
-                    pivot: dk,
-                    magnitude,
-                });
             }
             if dk < 0.0 {
                 negative += 1;
             }
             previous_magnitude = magnitude;
         }
-        self.negative = negative;
-        Ok(())
+        Ok(negative)
+    }
+
+    /// Row k of L once a 2×2 pivot exists (kept out of the 1×1 loop): returns
+    /// the amount to subtract from d_k and to add to its magnitude.
+    fn eliminate_with_blocks(
+        &mut self,
+        sym: &Symbolic,
+        k: usize,
+        reach: &[(u32, u32)],
+    ) -> (f64, f64) {
+        let (lp, li) = (&sym.lp[..], &sym.li[..]);
+        let (y, lx, d) = (&mut self.y[..], &mut self.lx[..], &self.d[..]);
+        let (block, off, stash) = (&self.block[..], &mut self.off[..], &mut self.stash[..]);
+        let (mut dd, mut magnitude) = (0.0, 0.0);
+        for &(i, slot) in reach {
+            let (i, slot) = (i as usize, slot as usize);
+            let wi = y[i];
+            y[i] = 0.0;
+            let start = lp[i];
+            for (&r, &l) in li[start..slot].iter().zip(&lx[start..slot]) {
+                y[r as usize] -= l * wi;
+            }
+            if block[i] {
+                if i + 1 == k {
+                    // Row k closes the block: its coupling to i is the
+                    // block's off-diagonal, not an L entry.
+                    off[i] = wi;
+                    lx[slot] = 0.0;
+                } else {
+                    // Completed at i + 1, i's parent, which is in this
+                    // row's reach after i (the block's columns have the
+                    // same pattern: `untrusted_or_block`).
+                    stash[i] = (wi, slot);
+                }
+                continue;
+            }
+            if i > 0 && block[i - 1] {
+                // [l_k,i-1, l_k,i] = [w_i-1, w_i] D_block⁻¹.
+                let (a, o, c) = (d[i - 1], off[i - 1], d[i]);
+                let det = a * c - o * o;
+                let (w0, slot0) = stash[i - 1];
+                let l0 = (c * w0 - o * wi) / det;
+                let l1 = (a * wi - o * w0) / det;
+                lx[slot0] = l0;
+                lx[slot] = l1;
+                dd += l0 * w0 + l1 * wi;
+                magnitude += (l0 * w0).abs() + (l1 * wi).abs();
+                continue;
+            }
+            let l_ki = wi / d[i];
+            dd += l_ki * wi;
+            magnitude += (l_ki * wi).abs();
+            lx[slot] = l_ki;
+        }
+        (dd, magnitude)
     }
 
     /// Solves A x = rhs in place (original ordering) with iterative
@@ -456,12 +604,13 @@ impl Factor {
             Buffer::R => &mut self.r,
         };
         let n = sym.n;
+        let (lp, li, lx) = (&sym.lp[..], &sym.li[..], &self.lx[..]);
         for j in 0..n {
             let vj = v[j];
             if vj != 0.0 {
-                let start = sym.lp[j];
-                for p in start..start + self.lnz[j] {
-                    v[self.li[p]] -= self.lx[p] * vj;
+                let column = lp[j]..lp[j + 1];
+                for (&i, &l) in li[column.clone()].iter().zip(&lx[column]) {
+                    v[i as usize] -= l * vj;
                 }
             }
         }
@@ -480,10 +629,10 @@ impl Factor {
             }
         }
         for j in (0..n).rev() {
-            let start = sym.lp[j];
+            let column = lp[j]..lp[j + 1];
             let mut s = v[j];
-            for p in start..start + self.lnz[j] {
-                s -= self.lx[p] * v[self.li[p]];
+            for (&i, &l) in li[column.clone()].iter().zip(&lx[column]) {
+                s -= l * v[i as usize];
             }
             v[j] = s;
         }
@@ -514,82 +663,34 @@ impl Factor {
     }
 }
 
-/// The factor's row arrays, for `eliminate_with_blocks`.
-struct Rows<'a> {
-    li: &'a mut [usize],
-    lx: &'a mut [f64],
-    lnz: &'a mut [usize],
-    y: &'a mut [f64],
-}
-
-/// The pivots and the 2×2 block state, for `eliminate_with_blocks`.
-struct Blocks<'a> {
-    block: &'a mut [bool],
-    off: &'a mut [f64],
-    stash: &'a mut [f64],
-    d: &'a mut [f64],
-}
-
-/// Row k of L once a 2×2 pivot exists (kept out of the plain 1×1 loop,
-/// which it would slow down by a sixth): returns the amount to subtract
-/// from d_k and to add to its magnitude.
+/// A pivot that failed the test: an exactly zero one opens a 2×2 block
+/// with k + 1 if that is its etree parent and column k of L has column
+/// k + 1's pattern plus row k + 1 (a block's two columns share one pattern;
+/// the etree makes column k's a subset, so equal counts mean equal sets and
+/// the block creates no fill the analysis did not allocate). A pivot lost to
+/// cancellation is refused: taking those as blocks too changed Ipopt's path
+/// (catalogue iterations +6 %, +27 % with grasp.moment_max_nm=0.045).
 #[cold]
 #[inline(never)]
-fn eliminate_with_blocks(
-    sym: &Symbolic,
-    k: usize,
-    pattern: &[usize],
-    r: Rows<'_>,
-    b: Blocks<'_>,
-) -> (f64, f64) {
-    let (mut dd, mut magnitude) = (0.0, 0.0);
-    for &i in pattern {
-        let wi = r.y[i];
-        r.y[i] = 0.0;
-        let start = sym.lp[i];
-        let end = start + r.lnz[i];
-        for p in start..end {
-            r.y[r.li[p]] -= r.lx[p] * wi;
-        }
-        if b.block[i] {
-            if i + 1 == k {
-                // Row k closes the block: its coupling to i is the block's
-                // off-diagonal, not an L entry.
-                b.off[i] = wi;
-                r.li[end] = k;
-                r.lx[end] = 0.0;
-                r.lnz[i] += 1;
-            } else {
-                b.stash[i] = wi; // completed at i + 1, i's parent
-            }
-            continue;
-        }
-        if i > 0 && b.block[i - 1] {
-            // [l_k,i-1, l_k,i] = [w_i-1, w_i] D_block⁻¹.
-            let (a, o, c) = (b.d[i - 1], b.off[i - 1], b.d[i]);
-            let det = a * c - o * o;
-            let w0 = b.stash[i - 1];
-            let l0 = (c * w0 - o * wi) / det;
-            let l1 = (a * wi - o * w0) / det;
-            let end0 = sym.lp[i - 1] + r.lnz[i - 1];
-            r.li[end0] = k;
-            r.lx[end0] = l0;
-            r.lnz[i - 1] += 1;
-            r.li[end] = k;
-            r.lx[end] = l1;
-            r.lnz[i] += 1;
-            dd += l0 * w0 + l1 * wi;
-            magnitude += (l0 * w0).abs() + (l1 * wi).abs();
-            continue;
-        }
-        let l_ki = wi / b.d[i];
-        dd += l_ki * wi;
-        magnitude += (l_ki * wi).abs();
-        r.li[end] = k;
-        r.lx[end] = l_ki;
-        r.lnz[i] += 1;
+fn untrusted_or_block(sym: &Symbolic, k: usize, dk: f64, magnitude: f64, negative: usize) -> Stop {
+    let lp = &sym.lp;
+    if dk == 0.0
+        && magnitude.is_finite()
+        && k + 1 < sym.n
+        && sym.parent[k] == k + 1
+        && lp[k + 1] - lp[k] == lp[k + 2] - lp[k + 1] + 1
+    {
+        return Stop::Block {
+            k,
+            negative,
+            magnitude,
+        };
     }
-    (dd, magnitude)
+    Stop::Refused(FactorError::UntrustedPivot {
+        column: k,
+        pivot: dk,
+        magnitude,
+    })
 }
 
 #[derive(Clone, Copy)]
@@ -602,8 +703,9 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
-/// ‖A‖∞ of the symmetric matrix stored as its upper triangle; `work` is n long.
-fn symmetric_norm_inf(sym: &Symbolic, cx: &[f64], work: &mut [f64]) -> f64 {
+/// ‖A‖∞ of the symmetric matrix stored as its upper triangle, and the sum
+/// of its row sums (not finite if a value is not); `work` is n long.
+fn symmetric_norm_inf(sym: &Symbolic, cx: &[f64], work: &mut [f64]) -> (f64, f64) {
     work.iter_mut().for_each(|v| *v = 0.0);
     for j in 0..sym.n {
         let column = sym.cp[j]..sym.cp[j + 1];
@@ -614,5 +716,106 @@ fn symmetric_norm_inf(sym: &Symbolic, cx: &[f64], work: &mut [f64]) -> f64 {
             }
         }
     }
-    work.iter().fold(0.0f64, |m, v| m.max(*v))
+    work.iter()
+        .fold((0.0f64, 0.0f64), |(m, t), &v| (m.max(v), t + v))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kkt::dump::KktDump;
+    use std::io::Read;
+
+    fn fixture(name: &str) -> KktDump {
+        let path = format!(
+            "{}/tests/fixtures/{name}.txt.gz",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let bytes = std::fs::read(&path).unwrap();
+        let mut text = String::new();
+        flate2::read::GzDecoder::new(&bytes[..])
+            .read_to_string(&mut text)
+            .unwrap();
+        KktDump::parse(&text).unwrap()
+    }
+
+    /// Davis's ldl_numeric (the etree reach found per row, as this module
+    /// did before the reaches were precomputed), 1×1 pivots, no test:
+    /// (L's values column-wise, D).
+    fn reference_factor(sym: &Symbolic, cx: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = sym.n;
+        let (mut y, mut pattern, mut flag) = (vec![0.0; n], vec![0usize; n], vec![0usize; n]);
+        let (mut lnz, mut li, mut lx) = (
+            vec![0usize; n],
+            vec![0usize; sym.lp[n]],
+            vec![0.0; sym.lp[n]],
+        );
+        let mut d = vec![0.0; n];
+        for k in 0..n {
+            y[k] = 0.0;
+            let mut top = n;
+            flag[k] = k;
+            for p in sym.cp[k]..sym.cp[k + 1] {
+                let mut i = sym.ci[p];
+                y[i] += cx[p];
+                let mut len = 0;
+                while flag[i] != k {
+                    pattern[len] = i;
+                    len += 1;
+                    flag[i] = k;
+                    i = sym.parent[i];
+                }
+                while len > 0 {
+                    top -= 1;
+                    len -= 1;
+                    pattern[top] = pattern[len];
+                }
+            }
+            let mut dk = y[k];
+            y[k] = 0.0;
+            for &i in &pattern[top..n] {
+                let wi = y[i];
+                y[i] = 0.0;
+                let start = sym.lp[i];
+                let end = start + lnz[i];
+                for p in start..end {
+                    y[li[p]] -= lx[p] * wi;
+                }
+                let l_ki = wi / d[i];
+                dk -= l_ki * wi;
+                li[end] = k;
+                lx[end] = l_ki;
+                lnz[i] += 1;
+            }
+            d[k] = dk;
+        }
+        (lx, d)
+    }
+
+    #[test]
+    fn factors_are_bitwise_those_of_the_per_row_reach() {
+        for name in [
+            "p0-n160-iter10",
+            "p0-n160-iter17",
+            "mpc-n160-step",
+            "to-n24-iter00",
+        ] {
+            let dump = fixture(name);
+            let mut diagonal = vec![0.0f64; dump.n];
+            for ((&r, &c), &v) in dump.rows.iter().zip(&dump.cols).zip(&dump.values) {
+                if r == c {
+                    diagonal[r as usize - 1] += v;
+                }
+            }
+            let zero: Vec<bool> = diagonal.iter().map(|&d| d == 0.0).collect();
+            let sym = Symbolic::analyse(dump.n, &dump.rows, &dump.cols, &zero).unwrap();
+            let mut f = Factor::new(&sym);
+            f.factor(&sym, &dump.values).unwrap();
+            let (lx, d) = reference_factor(&sym, &f.cx);
+            let same =
+                |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+            assert!(same(&f.d, &d), "{name}: D differs");
+            assert!(same(&f.lx, &lx), "{name}: L differs");
+        }
+    }
 }
