@@ -351,19 +351,15 @@ impl Factor {
         for (&s, &v) in sym.slot.iter().zip(values) {
             self.cx[s] += v;
         }
-        // A NaN or ∞ value makes the sum of |A|'s row sums non-finite.
-        let (norm, total) = symmetric_norm_inf(sym, &self.cx, &mut self.r);
-        if !total.is_finite() {
-            return Err(FactorError::NotFinite);
-        }
-        self.norm_inf = norm;
+        // |A|'s row sums are accumulated in `r` as the rows are loaded.
+        self.r.iter_mut().for_each(|v| *v = 0.0);
         if self.blocks_dirty {
             self.block.iter_mut().for_each(|b| *b = false);
             self.blocks_dirty = false;
         }
-        let negative = match self.rows_1x1(sym) {
-            Ok(negative) => negative,
-            Err(Stop::Refused(e)) => return Err(e),
+        let outcome = match self.rows_1x1(sym) {
+            Ok(negative) => Ok(negative),
+            Err(Stop::Refused(e)) => Err(e),
             Err(Stop::Block {
                 k,
                 negative,
@@ -371,11 +367,43 @@ impl Factor {
             }) => {
                 self.blocks_dirty = true;
                 self.block[k] = true;
-                self.rows_with_blocks(sym, k + 1, negative, magnitude)?
+                self.rows_with_blocks(sym, k + 1, negative, magnitude)
             }
         };
+        // A NaN or ∞ value (which also fails a pivot test, wherever the
+        // factorisation stopped) is reported as such.
+        if outcome.is_err() && self.cx.iter().any(|v| !v.is_finite()) {
+            return Err(FactorError::NotFinite);
+        }
+        let negative = outcome?;
+        let (norm, total) = self
+            .r
+            .iter()
+            .fold((0.0f64, 0.0f64), |(m, t), &v| (m.max(v), t + v));
+        if !total.is_finite() {
+            return Err(FactorError::NotFinite);
+        }
+        self.norm_inf = norm;
         self.negative = negative;
         Ok(())
+    }
+
+    /// Loads column k of P A Pᵀ's upper triangle (rows < k, then the
+    /// diagonal) into y, adds its |values| to |A|'s row sums (`sums`) and
+    /// returns the diagonal.
+    #[inline(always)]
+    fn load_column(sym: &Symbolic, cx: &[f64], y: &mut [f64], sums: &mut [f64], k: usize) -> f64 {
+        let diag = sym.cp[k + 1] - 1;
+        let column = sym.cp[k]..diag;
+        let akk = cx[diag];
+        let mut sum = akk.abs();
+        for (&i, &v) in sym.ci[column.clone()].iter().zip(&cx[column]) {
+            y[i] = v;
+            sums[i] += v.abs();
+            sum += v.abs();
+        }
+        sums[k] += sum;
+        akk
     }
 
     /// Pivot test's relative factor for a pivot of `terms` terms.
@@ -388,21 +416,17 @@ impl Factor {
     /// reach of every row; returns the number of negative pivots.
     fn rows_1x1(&mut self, sym: &Symbolic) -> Result<usize, Stop> {
         let n = sym.n;
-        let (cp, ci, lp, li) = (&sym.cp[..], &sym.ci[..], &sym.lp[..], &sym.li[..]);
+        let (lp, li) = (&sym.lp[..], &sym.li[..]);
         let (cx, y, lx, d) = (
             &self.cx[..],
             &mut self.y[..],
             &mut self.lx[..],
             &mut self.d[..],
         );
+        let sums = &mut self.r[..];
         let mut negative = 0usize;
         for k in 0..n {
-            // Column k of the upper triangle: rows < k, then the diagonal.
-            let diag = cp[k + 1] - 1;
-            for p in cp[k]..diag {
-                y[ci[p]] = cx[p];
-            }
-            let mut dk = cx[diag];
+            let mut dk = Self::load_column(sym, cx, y, sums, k);
             let mut magnitude = dk.abs();
             let reach = &sym.row[sym.rp[k]..sym.rp[k + 1]];
             for &(i, slot) in reach {
@@ -445,12 +469,7 @@ impl Factor {
     ) -> Result<usize, FactorError> {
         let n = sym.n;
         for k in from..n {
-            let (cp, ci) = (&sym.cp[..], &sym.ci[..]);
-            let diag = cp[k + 1] - 1;
-            for p in cp[k]..diag {
-                self.y[ci[p]] = self.cx[p];
-            }
-            let mut dk = self.cx[diag];
+            let mut dk = Self::load_column(sym, &self.cx, &mut self.y, &mut self.r, k);
             let mut magnitude = dk.abs();
             let reach = &sym.row[sym.rp[k]..sym.rp[k + 1]];
             let (dd, dm) = self.eliminate_with_blocks(sym, k, reach);
@@ -641,16 +660,25 @@ impl Factor {
     /// r ← b − C x and the backward error of x.
     fn residual(&mut self, sym: &Symbolic, b_norm: f64) -> f64 {
         self.r.copy_from_slice(&self.b);
+        let (cp, ci, cx, x, r) = (
+            &sym.cp[..],
+            &sym.ci[..],
+            &self.cx[..],
+            &self.x[..],
+            &mut self.r[..],
+        );
         for j in 0..sym.n {
-            let xj = self.x[j];
-            for p in sym.cp[j]..sym.cp[j + 1] {
-                let i = sym.ci[p];
-                let v = self.cx[p];
-                self.r[i] -= v * xj;
-                if i != j {
-                    self.r[j] -= v * self.x[i];
-                }
+            // Column j's entries above the diagonal, then the diagonal; row
+            // j's share of them is summed apart (no store per entry).
+            let xj = x[j];
+            let diag = cp[j + 1] - 1;
+            let column = cp[j]..diag;
+            let mut row_j = cx[diag] * xj;
+            for (&i, &v) in ci[column.clone()].iter().zip(&cx[column]) {
+                r[i] -= v * xj;
+                row_j += v * x[i];
             }
+            r[j] -= row_j;
         }
         let r_norm = max_abs(&self.r);
         let x_norm = max_abs(&self.x);
@@ -701,23 +729,6 @@ enum Buffer {
 
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
-
-/// ‖A‖∞ of the symmetric matrix stored as its upper triangle, and the sum
-/// of its row sums (not finite if a value is not); `work` is n long.
-fn symmetric_norm_inf(sym: &Symbolic, cx: &[f64], work: &mut [f64]) -> (f64, f64) {
-    work.iter_mut().for_each(|v| *v = 0.0);
-    for j in 0..sym.n {
-        let column = sym.cp[j]..sym.cp[j + 1];
-        for (&i, &v) in sym.ci[column.clone()].iter().zip(&cx[column]) {
-            work[j] += v.abs();
-            if i != j {
-                work[i] += v.abs();
-            }
-        }
-    }
-    work.iter()
-        .fold((0.0f64, 0.0f64), |(m, t), &v| (m.max(v), t + v))
 }
 
 #[cfg(test)]
