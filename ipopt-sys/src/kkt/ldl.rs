@@ -33,7 +33,7 @@ pub enum AnalysisError {
     IndexOutOfRange { entry: usize },
     /// The ordering failed (AMD rejected the pattern).
     Ordering,
-    /// The dimension or L's nonzeros do not fit the 32-bit indices.
+    /// The dimension, the entries or L's nonzeros do not fit 32-bit indices.
     TooLarge,
 }
 
@@ -59,9 +59,9 @@ pub struct Symbolic {
     iperm: Vec<usize>,
     /// Upper triangle of P A Pᵀ in compressed columns (duplicates merged).
     cp: Vec<usize>,
-    ci: Vec<usize>,
+    ci: Vec<u32>,
     /// Triplet k → its slot in the compressed values.
-    slot: Vec<usize>,
+    slot: Vec<u32>,
     parent: Vec<usize>,
     /// Column pointers of L and L's row indices (column-wise, rows
     /// ascending): the whole pattern, fixed by the structure.
@@ -84,6 +84,10 @@ impl Symbolic {
         cols: &[i32],
         zero_diagonal: &[bool],
     ) -> Result<Symbolic, AnalysisError> {
+        // Rows, slots and L's entries are stored as u32.
+        if n >= u32::MAX as usize || rows.len() + n >= u32::MAX as usize {
+            return Err(AnalysisError::TooLarge);
+        }
         let mut entries = Vec::with_capacity(rows.len());
         for (k, (&r, &c)) in rows.iter().zip(cols).enumerate() {
             let ok = |x: i32| x >= 1 && (x as usize) <= n;
@@ -127,24 +131,24 @@ impl Symbolic {
         }
         let mut cp = vec![0usize; n + 1];
         let mut ci = Vec::with_capacity(bucket.len());
-        let mut slot = vec![0usize; entries.len()];
+        let mut slot = vec![0u32; entries.len()];
         for j in 0..n {
             let column = &mut bucket[start[j]..start[j + 1]];
             column.sort_unstable();
             let mut last = NONE;
             for &(row, k) in column.iter() {
                 if row != last {
-                    ci.push(row);
+                    ci.push(row as u32);
                     last = row;
                 }
                 if k != NONE {
-                    slot[k] = ci.len() - 1;
+                    slot[k] = (ci.len() - 1) as u32;
                 }
             }
             cp[j + 1] = ci.len();
         }
         let (parent, lp) = elimination_tree(n, &cp, &ci);
-        if n > u32::MAX as usize || lp[n] > u32::MAX as usize {
+        if lp[n] >= u32::MAX as usize {
             return Err(AnalysisError::TooLarge);
         }
         let (li, rp, row) = row_patterns(n, &cp, &ci, &parent, &lp);
@@ -183,14 +187,14 @@ impl Symbolic {
 }
 
 /// Elimination tree and column pointers of L (Davis's ldl_symbolic).
-fn elimination_tree(n: usize, cp: &[usize], ci: &[usize]) -> (Vec<usize>, Vec<usize>) {
+fn elimination_tree(n: usize, cp: &[usize], ci: &[u32]) -> (Vec<usize>, Vec<usize>) {
     let mut parent = vec![NONE; n];
     let mut flag = vec![NONE; n];
     let mut count = vec![0usize; n];
     for k in 0..n {
         flag[k] = k;
         for &row in &ci[cp[k]..cp[k + 1]] {
-            let mut i = row;
+            let mut i = row as usize;
             while i < k && flag[i] != k {
                 if parent[i] == NONE {
                     parent[i] = k;
@@ -214,7 +218,7 @@ fn elimination_tree(n: usize, cp: &[usize], ci: &[usize]) -> (Vec<usize>, Vec<us
 fn row_patterns(
     n: usize,
     cp: &[usize],
-    ci: &[usize],
+    ci: &[u32],
     parent: &[usize],
     lp: &[usize],
 ) -> (Vec<u32>, Vec<usize>, Vec<(u32, u32)>) {
@@ -228,7 +232,7 @@ fn row_patterns(
         let mut top = n;
         flag[k] = k;
         for &r in &ci[cp[k]..cp[k + 1]] {
-            let mut i = r;
+            let mut i = r as usize;
             let mut len = 0;
             while flag[i] != k {
                 pattern[len] = i;
@@ -349,7 +353,7 @@ impl Factor {
         self.negative = 0;
         self.cx.iter_mut().for_each(|v| *v = 0.0);
         for (&s, &v) in sym.slot.iter().zip(values) {
-            self.cx[s] += v;
+            self.cx[s as usize] += v;
         }
         // |A|'s row sums are accumulated in `r` as the rows are loaded.
         self.r.iter_mut().for_each(|v| *v = 0.0);
@@ -398,6 +402,7 @@ impl Factor {
         let akk = cx[diag];
         let mut sum = akk.abs();
         for (&i, &v) in sym.ci[column.clone()].iter().zip(&cx[column]) {
+            let i = i as usize;
             y[i] = v;
             sums[i] += v.abs();
             sum += v.abs();
@@ -675,6 +680,7 @@ impl Factor {
             let column = cp[j]..diag;
             let mut row_j = cx[diag] * xj;
             for (&i, &v) in ci[column.clone()].iter().zip(&cx[column]) {
+                let i = i as usize;
                 r[i] -= v * xj;
                 row_j += v * x[i];
             }
@@ -767,7 +773,7 @@ mod tests {
             let mut top = n;
             flag[k] = k;
             for p in sym.cp[k]..sym.cp[k + 1] {
-                let mut i = sym.ci[p];
+                let mut i = sym.ci[p] as usize;
                 y[i] += cx[p];
                 let mut len = 0;
                 while flag[i] != k {
