@@ -628,29 +628,30 @@ impl Factor {
             Buffer::R => &mut self.r,
         };
         let n = sym.n;
-        let (lp, li, lx) = (&sym.lp[..], &sym.li[..], &self.lx[..]);
-        for j in 0..n {
-            let vj = v[j];
-            if vj != 0.0 {
-                let column = lp[j]..lp[j + 1];
-                for (&i, &l) in li[column.clone()].iter().zip(&lx[column]) {
-                    v[i as usize] -= l * vj;
+        let (lp, li, lx, d) = (&sym.lp[..], &sym.li[..], &self.lx[..], &self.d[..]);
+        if !self.blocks_dirty {
+            // No 2×2 block: L and D in one pass.
+            for j in 0..n {
+                let vj = v[j];
+                if vj != 0.0 {
+                    let column = lp[j]..lp[j + 1];
+                    for (&i, &l) in li[column.clone()].iter().zip(&lx[column]) {
+                        v[i as usize] -= l * vj;
+                    }
+                }
+                v[j] = vj / d[j];
+            }
+        } else {
+            for j in 0..n {
+                let vj = v[j];
+                if vj != 0.0 {
+                    let column = lp[j]..lp[j + 1];
+                    for (&i, &l) in li[column.clone()].iter().zip(&lx[column]) {
+                        v[i as usize] -= l * vj;
+                    }
                 }
             }
-        }
-        let mut j = 0;
-        while j < n {
-            if self.block[j] {
-                let (a, b, c) = (self.d[j], self.off[j], self.d[j + 1]);
-                let det = a * c - b * b;
-                let (v0, v1) = (v[j], v[j + 1]);
-                v[j] = (c * v0 - b * v1) / det;
-                v[j + 1] = (a * v1 - b * v0) / det;
-                j += 2;
-            } else {
-                v[j] /= self.d[j];
-                j += 1;
-            }
+            block_diagonal_solve(v, d, &self.block, &self.off);
         }
         for j in (0..n).rev() {
             let column = lp[j]..lp[j + 1];
@@ -727,14 +728,54 @@ fn untrusted_or_block(sym: &Symbolic, k: usize, dk: f64, magnitude: f64, negativ
     })
 }
 
+/// v ← D⁻¹ v for D with 1×1 and 2×2 blocks.
+fn block_diagonal_solve(v: &mut [f64], d: &[f64], block: &[bool], off: &[f64]) {
+    let mut j = 0;
+    while j < v.len() {
+        if block[j] {
+            let (a, b, c) = (d[j], off[j], d[j + 1]);
+            let det = a * c - b * b;
+            let (v0, v1) = (v[j], v[j + 1]);
+            v[j] = (c * v0 - b * v1) / det;
+            v[j + 1] = (a * v1 - b * v0) / det;
+            j += 2;
+        } else {
+            v[j] /= d[j];
+            j += 1;
+        }
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Buffer {
     X,
     R,
 }
 
+/// max |v_i|, NaN if some v_i is NaN (so that a NaN residual or solution
+/// never passes the backward-error test). Four independent lanes, which
+/// the compiler vectorises (`f64::max` in a fold it does not).
 fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+    let mut m = [0.0f64; 4];
+    let mut sum = [0.0f64; 4];
+    let chunks = v.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for l in 0..4 {
+            let a = c[l].abs();
+            m[l] = if a > m[l] { a } else { m[l] };
+            sum[l] += a;
+        }
+    }
+    for (l, &x) in rest.iter().enumerate() {
+        let a = x.abs();
+        m[l] = if a > m[l] { a } else { m[l] };
+        sum[l] += a;
+    }
+    if sum.iter().any(|s| s.is_nan()) {
+        return f64::NAN;
+    }
+    m.iter().fold(0.0f64, |a, &b| if b > a { b } else { a })
 }
 
 #[cfg(test)]

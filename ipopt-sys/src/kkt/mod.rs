@@ -120,6 +120,15 @@ mod tests {
     }
 
     #[test]
+    fn nan_right_hand_side_does_not_converge() {
+        let (r, c, v) = triplets(&[&[4.0, 1.0], &[1.0, -3.0]]);
+        let mut s = KktSolver::analyse(2, &r, &c, &v).unwrap();
+        assert_eq!(s.factor(&v), Ok(1));
+        let mut x = [f64::NAN, 1.0];
+        assert!(!s.solve(&mut x).converged);
+    }
+
+    #[test]
     fn singular_2x2_block_is_refused() {
         // [[0, 0], [0, 0]] plus structure: no trustworthy block.
         let (r, c, _) = triplets(&[&[0.0, 1.0], &[1.0, 0.0]]);
