@@ -451,8 +451,7 @@ impl Factor {
             let rel = self
                 .pivot_tol
                 .unwrap_or(PIVOT_ROUNDING_FACTOR * (reach.len() + 1) as f64 * f64::EPSILON);
-            // Also false for a NaN or ∞ pivot or magnitude.
-            if !(dk.abs() > rel * magnitude) {
+            if !trusted(dk, rel, magnitude) {
                 return Err(untrusted_or_block(sym, k, dk, magnitude, negative));
             }
             if dk < 0.0 {
@@ -515,7 +514,7 @@ impl Factor {
                 previous_magnitude = magnitude;
                 continue;
             }
-            if !(dk.abs() > rel * magnitude) {
+            if !trusted(dk, rel, magnitude) {
                 match untrusted_or_block(sym, k, dk, magnitude, negative) {
                     Stop::Block { .. } => {
                         self.block[k] = true;
@@ -698,6 +697,13 @@ impl Factor {
     }
 }
 
+/// The pivot test |d| > rel · magnitude; false for a NaN or ∞ pivot or
+/// magnitude.
+#[inline(always)]
+fn trusted(pivot: f64, rel: f64, magnitude: f64) -> bool {
+    pivot.abs() > rel * magnitude
+}
+
 /// A pivot that failed the test: an exactly zero one opens a 2×2 block
 /// with k + 1 if that is its etree parent and column k of L has column
 /// k + 1's pattern plus row k + 1 (a block's two columns share one pattern;
@@ -800,6 +806,7 @@ mod tests {
     /// Davis's ldl_numeric (the etree reach found per row, as this module
     /// did before the reaches were precomputed), 1×1 pivots, no test:
     /// (L's values column-wise, D).
+    #[allow(clippy::needless_range_loop)] // written as Davis's C
     fn reference_factor(sym: &Symbolic, cx: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let n = sym.n;
         let (mut y, mut pattern, mut flag) = (vec![0.0; n], vec![0usize; n], vec![0usize; n]);
