@@ -10,8 +10,8 @@
 //! - Everything is validated before Ipopt runs; panics in callbacks are
 //!   caught and resumed after Ipopt returns; one process-wide re-entrant lock
 //!   serialises Ipopt (Debian's MUMPS is not thread-safe).
-//! - KKT solver: MUMPS by default, or the native sparse LDLᵀ with option
-//!   `kkt_solver native` (or `TM_KKT_SOLVER=native`); see [`KktSolver`].
+//! - KKT solver: the native sparse LDLᵀ by default, or MUMPS with option
+//!   `kkt_solver mumps` (or `TM_KKT_SOLVER=mumps`); see [`KktSolver`].
 //! - [`fd`]: finite-difference checks of gradient, Jacobian (including
 //!   entries outside the pattern) and Hessian; [`derivative_test`]: Ipopt's
 //!   own checker with its verdict parsed.
@@ -36,7 +36,7 @@ pub mod test_problems;
 mod validate;
 
 pub use error::{EvalError, FailedSolve, ProblemError, SolveError, StopReason};
-pub use kkt::{KktSolver, KktStats, KKT_SOLVER_ENV, KKT_SOLVER_OPTION};
+pub use kkt::{KktSolver, KktStats, UnknownKktSolver, KKT_SOLVER_ENV, KKT_SOLVER_OPTION};
 pub use nlp::{Nlp, Scaling};
 pub use observer::{Control, Iteration, StopToken};
 pub use options::{OptionError, OptionValue};

@@ -164,7 +164,7 @@ impl Solver {
     /// `kkt_solver`: handled here, not by Ipopt (see [`KktSolver`]).
     fn set_kkt_solver(&mut self, value: OptionValue) -> Result<(), OptionError> {
         let parsed = match &value {
-            OptionValue::Str(s) => s.parse::<KktSolver>(),
+            OptionValue::Str(s) => s.parse::<KktSolver>().map_err(|e| e.to_string()),
             _ => Err("a string option: mumps or native".to_owned()),
         };
         let solver =

@@ -55,7 +55,7 @@ fn unknown_kkt_solver_is_refused_with_the_choices() {
     let err = s.set_option("kkt_solver", "ma27").unwrap_err();
     assert!(err.reason.contains("mumps or native"), "{err}");
     assert!(s.set_option("kkt_solver", 1).is_err());
-    assert_eq!(s.kkt_solver(), ipopt::KktSolver::default());
+    assert_eq!(s.kkt_solver(), ipopt::KktSolver::process_default());
     s.set_option("kkt_solver", "native").unwrap();
     assert_eq!(s.kkt_solver(), ipopt::KktSolver::Native);
 }

@@ -23,6 +23,15 @@ fn p0_plan() -> (Scenario, Plan) {
     (s, p)
 }
 
+/// `options` on MUMPS, whatever the process default: the tests that count MUMPS's analyses.
+fn on_mumps(mut options: MpcOptions) -> MpcOptions {
+    options
+        .solver
+        .extra
+        .push(("kkt_solver".to_owned(), "mumps".into()));
+    options
+}
+
 fn controller(s: &Scenario, p: &Plan, options: MpcOptions) -> MpcController {
     MpcController::new(s, Reference::new(p), options).expect("MPC builds")
 }
@@ -184,7 +193,7 @@ fn warm_and_cold(s: &Scenario, p: &Plan, options: MpcOptions) -> (MpcStep, MpcSt
 fn warm_start_reaches_the_cold_optimum_in_fewer_iterations_and_reuses_mumps() {
     let (s, p) = p0_plan();
     // To a tight tolerance both reach the same point, so the objectives agree.
-    let mut tight = MpcOptions::default();
+    let mut tight = on_mumps(MpcOptions::default());
     tight.solver.tol = 1e-10;
     let (w, c) = warm_and_cold(&s, &p, tight);
     let (jw, j_star) = (w.objective.unwrap(), c.objective.unwrap());
@@ -200,7 +209,7 @@ fn warm_start_reaches_the_cold_optimum_in_fewer_iterations_and_reuses_mumps() {
     // With the defaults (tol 1e-6) each stops at its own barrier parameter: the objective
     // is biased by ~μ per active bound, more for the cold solve (μ ends near 1e-6) than for
     // the warm one (μ starts at 1e-8). Both are within 2e-4 of J*; the warm one is closer.
-    let (w, c) = warm_and_cold(&s, &p, MpcOptions::default());
+    let (w, c) = warm_and_cold(&s, &p, on_mumps(MpcOptions::default()));
     let (jw, jc) = (w.objective.unwrap(), c.objective.unwrap());
     println!(
         "defaults: warm {} iterations {:.1} ms J {jw:.10} (rel to J* {:.1e}); cold {} iterations {:.1} ms J {jc:.10} (rel {:.1e}); MUMPS analyses reused (warm) {}",
@@ -227,7 +236,7 @@ fn warm_start_reaches_the_cold_optimum_in_fewer_iterations_and_reuses_mumps() {
 #[test]
 fn twenty_steps_along_the_plan_all_succeed() {
     let (s, p) = p0_plan();
-    let mut mpc = controller(&s, &p, MpcOptions::default());
+    let mut mpc = controller(&s, &p, on_mumps(MpcOptions::default()));
     let mut rng = Rng::new(2023);
     let mut measured = measurement_of(&s, &p.knots[0], 0.0);
     let (mut times, mut iterations) = (Vec::new(), Vec::new());

@@ -129,6 +129,7 @@ fn resolve_of_same_structure_reuses_mumps_analysis_and_matches() {
     let s = Scenario::p0();
     let mut solver = ipopt::Solver::new().unwrap();
     PlannerOptions::default().apply(&mut solver).unwrap();
+    solver.set_option("kkt_solver", "mumps").unwrap();
     let mut nlp = TrajectoryNlp::new(&s).expect("valid scenario");
     let cold = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();
     let again = solve(&mut solver, &mut nlp, s.task.knot_period_s).unwrap();
