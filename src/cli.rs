@@ -285,6 +285,10 @@ pub struct RobustArgs {
     /// estimator first.
     #[arg(long)]
     pub slip_trigger_no_estimate: bool,
+    /// Also trigger when the encoders show the gripper moved more than MM millimetres over
+    /// 0.1 s while its command was held (an external force on the tool; 0 = off).
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub slip_trigger_encoder_mm: Option<f64>,
 }
 
 #[derive(Debug, Args)]

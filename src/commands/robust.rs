@@ -35,6 +35,7 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.slip_trigger_deg.is_some()
         || a.slip_trigger_interval_s.is_some()
         || a.slip_trigger_no_estimate
+        || a.slip_trigger_encoder_mm.is_some()
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
@@ -178,7 +179,9 @@ fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), C
             ..o.slip_trigger.unwrap_or_default()
         });
     }
-    let given = a.slip_trigger_interval_s.is_some() || a.slip_trigger_no_estimate;
+    let given = a.slip_trigger_interval_s.is_some()
+        || a.slip_trigger_no_estimate
+        || a.slip_trigger_encoder_mm.is_some();
     match o.slip_trigger.as_mut() {
         Some(t) => {
             if let Some(s) = a.slip_trigger_interval_s {
@@ -187,10 +190,20 @@ fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), C
             if a.slip_trigger_no_estimate {
                 t.refresh_estimate = false;
             }
+            if let Some(mm) = a.slip_trigger_encoder_mm {
+                if !(mm.is_finite() && mm >= 0.0) {
+                    return Err(invalid(
+                        "--slip-trigger-encoder-mm",
+                        mm,
+                        "must be finite and ≥ 0",
+                    ));
+                }
+                t.encoder_move_m = (mm > 0.0).then_some(mm * 1e-3);
+            }
         }
         None if given => {
             return Err(CliError::InvalidInput(
-                "--slip-trigger-interval-s and --slip-trigger-no-estimate need the slip trigger (--slip-trigger-deg > 0)".to_owned(),
+                "--slip-trigger-interval-s, --slip-trigger-no-estimate and --slip-trigger-encoder-mm need the slip trigger (--slip-trigger-deg > 0)".to_owned(),
             ))
         }
         None => {}

@@ -20,7 +20,7 @@ use super::open_loop::OpenLoopController;
 use super::runner::ESTIMATOR_PERIOD_S;
 use super::slip_trigger::SlipTrigger;
 use crate::planner::Reference;
-use crate::sensors::TactileSample;
+use crate::sensors::{EncoderSample, TactileSample};
 
 /// Why closed-loop options or a controller were refused; names the field.
 #[derive(Debug)]
@@ -345,6 +345,10 @@ pub struct ClosedLoopController {
     trigger_pending: bool,
     /// Time and θ_S of the last MPC solve.
     last_solve: Option<(f64, f64)>,
+    /// The last solve's measured θ_O was past the balance angle atan(ŵ/ĥ).
+    past_balance: bool,
+    /// Encoder positions (time, x, y) of the last window, for the trigger.
+    encoder: VecDeque<(f64, f64, f64)>,
     /// θ_S medians use no reading captured before this (the last trigger's window), so a
     /// re-plan after a slip sees the new θ_S, not a period's mix of old and new.
     theta_s_since_s: f64,
@@ -411,6 +415,8 @@ impl ClosedLoopController {
             trigger: options.slip_trigger,
             trigger_pending: false,
             last_solve: None,
+            past_balance: false,
+            encoder: VecDeque::new(),
             theta_s_since_s: f64::NEG_INFINITY,
         })
     }
@@ -444,12 +450,55 @@ impl ClosedLoopController {
         self.median_between(from, now).unwrap_or(0.0)
     }
 
+    /// Keeps the encoder positions of the trigger's window.
+    fn record_encoder(&mut self, encoder: Option<EncoderSample>) {
+        let (Some(t), Some(e)) = (self.trigger, encoder) else {
+            return;
+        };
+        if self
+            .encoder
+            .back()
+            .is_some_and(|&(time, ..)| time >= e.time_s)
+        {
+            return;
+        }
+        self.encoder.push_back((e.time_s, e.pose[0], e.pose[1]));
+        while self
+            .encoder
+            .front()
+            .is_some_and(|&(time, ..)| time < e.time_s - t.window_s - 1e-9)
+        {
+            self.encoder.pop_front();
+        }
+    }
+
+    /// How far the gripper moved over the window, if the command was held all along: the
+    /// window must start after the plant step that moved the gripper to the last solve's
+    /// command. The gripper's settling after that step (~20 % of the move per step) can
+    /// still fire it after a large move (about 15 re-plans in an undisturbed trial, near
+    /// the balance angle); waiting one more step for it to settle cost the knocks it is
+    /// for (D2 150 s seeds 2-4 lost again: they need the re-plan 0.15 s after the knock).
+    fn held_encoder_move_m(&self, solved_at_s: f64) -> Option<f64> {
+        const COMMAND_TAKEN_S: f64 = 0.04;
+        let (&(t0, x0, y0), &(_, x1, y1)) = (self.encoder.front()?, self.encoder.back()?);
+        (t0 >= solved_at_s + COMMAND_TAKEN_S).then(|| (x1 - x0).hypot(y1 - y0))
+    }
+
     /// Checks the slip trigger against the newest readings; true once it has fired.
     fn check_trigger(&mut self, time_s: f64) -> bool {
         let (Some(t), Some((solved_at, solved_theta_s))) = (self.trigger, self.last_solve) else {
             return false;
         };
         if self.trigger_pending {
+            return true;
+        }
+        let encoder_fired = self.past_balance
+            && time_s + 1e-9 >= solved_at + t.min_interval_s
+            && self
+                .held_encoder_move_m(solved_at)
+                .is_some_and(|m| t.encoder_fires(m));
+        if encoder_fired {
+            self.trigger_pending = true;
             return true;
         }
         let Some(&(now, _)) = self.tactile.back() else {
@@ -608,13 +657,15 @@ impl ClosedLoopController {
 }
 
 impl Controller for ClosedLoopController {
-    fn wants_estimate(&mut self, time_s: f64, tactile: Option<TactileSample>) -> bool {
-        self.record_tactile(tactile);
+    fn wants_estimate(&mut self, time_s: f64, sensed: &Sensed<'_>) -> bool {
+        self.record_tactile(sensed.tactile);
+        self.record_encoder(sensed.encoder);
         self.check_trigger(time_s) && self.trigger.is_some_and(|t| t.refresh_estimate)
     }
 
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand {
         self.record_tactile(sensed.tactile);
+        self.record_encoder(sensed.encoder);
         let moved = self.oracle_enabled && self.oracle_moved(sensed);
         let triggered = self.check_trigger(time_s);
         if self.due(time_s) || moved || triggered {
@@ -633,6 +684,7 @@ impl Controller for ClosedLoopController {
                 let step = self.mpc.step(time_s, m);
                 self.trigger_pending = false;
                 self.last_solve = Some((time_s, m.theta_s_rad));
+                self.past_balance = m.theta_o_rad > m.size_m[0].atan2(m.size_m[1]);
                 if let Some(d) = self.steady_deadline.take() {
                     // Validated with the options.
                     let _ = self.mpc.set_deadline(Some(d));

@@ -41,10 +41,10 @@ pub struct SolveRecord {
 pub trait Controller {
     /// The command for the plant step that starts at `time_s`.
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand;
-    /// Asked before `command` at `time_s` with the newest tactile reading: true if the
-    /// controller wants the estimator run now (a slip-triggered re-plan), not only at its
-    /// period.
-    fn wants_estimate(&mut self, _time_s: f64, _tactile: Option<TactileSample>) -> bool {
+    /// Asked before `command` at `time_s` with the newest raw readings (no estimate yet):
+    /// true if the controller wants the estimator run now (a slip-triggered re-plan), not
+    /// only at its period.
+    fn wants_estimate(&mut self, _time_s: f64, _sensed: &Sensed<'_>) -> bool {
         false
     }
     /// The solve made by the last `command` call, if it made one.

@@ -436,17 +436,22 @@ pub fn run_trial<'a>(
             .pulses()
             .filter_map(|p| p.external_force(t, theta_t))
             .collect();
-        if controller.wants_estimate(t, perception.last_tactile) {
+        let truth = c
+            .oracle
+            .then(|| truth(plant.state(), plant.pivot_a_m(), &c.plant_scenario));
+        let readings = Sensed {
+            estimate: None,
+            encoder: perception.last_encoder,
+            tactile: perception.last_tactile,
+            truth,
+        };
+        if controller.wants_estimate(t, &readings) {
             let true_theta_o = plant.state().q[OBJECT + 2];
             perception.run_estimator(t, true_theta_o, failed);
         }
         let sensed = Sensed {
             estimate: perception.estimator.estimate(),
-            encoder: perception.last_encoder,
-            tactile: perception.last_tactile,
-            truth: c
-                .oracle
-                .then(|| truth(plant.state(), plant.pivot_a_m(), &c.plant_scenario)),
+            ..readings
         };
         let command = controller.command(t, &sensed);
         let solve = controller.last_solve();

@@ -21,6 +21,14 @@ pub struct SlipTrigger {
     /// Run the tactile estimator before a triggered re-plan (else it uses the latest
     /// periodic estimate, up to a period old).
     pub refresh_estimate: bool,
+    /// Past the balance angle, also trigger when the encoders' gripper position moves more
+    /// than this over `window_s` while the command is held (m; `None` = off). The stiffness
+    /// controller holds the gripper still between solves, so that motion is an external
+    /// force on the tool (300 N/m: a 1 N knock moves it millimetres, the encoders' σ is
+    /// 0.1 mm); it shows 0.1-0.2 s before the grasp slips. Only past the balance angle,
+    /// where the tool holds the box back and a knock drops it within 0.5 s: before it,
+    /// re-planning in the middle of a knock lost Table II trials (D2 40 s seeds 4, 5).
+    pub encoder_move_m: Option<f64>,
 }
 
 impl Default for SlipTrigger {
@@ -30,6 +38,7 @@ impl Default for SlipTrigger {
             window_s: 0.1,
             min_interval_s: 0.1,
             refresh_estimate: true,
+            encoder_move_m: Some(0.5e-3),
         }
     }
 }
@@ -52,6 +61,14 @@ impl SlipTrigger {
                 format!("{} must be in [1/30, 0.5] s", self.window_s),
             );
         }
+        if let Some(m) = self.encoder_move_m {
+            if !(m.is_finite() && (0.2e-3..=0.02).contains(&m)) {
+                return bad(
+                    "slip_trigger.encoder_move_m",
+                    format!("{m} must be in [0.2e-3, 0.02] m"),
+                );
+            }
+        }
         let i = self.min_interval_s;
         if !(i.is_finite() && (0.05 - 1e-9..=0.5).contains(&i)) {
             return bad(
@@ -60,6 +77,11 @@ impl SlipTrigger {
             );
         }
         Ok(())
+    }
+
+    /// Whether the gripper moved `moved_m` over the window although the command was held.
+    pub fn encoder_fires(&self, moved_m: f64) -> bool {
+        self.encoder_move_m.is_some_and(|m| moved_m > m)
     }
 
     /// Whether θ_S (`recent_rad`, the median of the last window) has moved from the
