@@ -10,18 +10,13 @@
 
 #![cfg_attr(test, allow(dead_code))]
 
-use tool_manip::experiments::{run_controller, trial_config, ControllerKind};
+use tool_manip::experiments::{cells, run_controller, trial_config, ControllerKind, CELL_NAMES};
 use tool_manip::planner::{plan, PlannerOptions};
 use tool_manip::scenario::Scenario;
 
-/// Disturbance 2 as calibrated by `experiment calibrate-d2` (README, Table II).
-const CELLS: [(&str, &[&str]); 5] = [
-    ("nominal", &[]),
-    ("d1-10", &["slip:10deg"]),
-    ("d1-15", &["slip:15deg"]),
-    ("d2-40", &["knock:tool:t=40:F=-1.20:T=0.5"]),
-    ("d2-150", &["knock:tool:t=150:F=-1.10:T=0.5"]),
-];
+/// Disturbance 2's knock as calibrated by `experiment calibrate-d2` (README, Table II); the
+/// cells are Table II's eight rows.
+const D2_KNOCK_N: [f64; 2] = [-1.20, -1.10];
 
 /// The value at quantile `q` (nearest rank) of `v`.
 fn quantile(v: &[f64], q: f64) -> f64 {
@@ -53,12 +48,12 @@ impl Steps {
 
     fn line(&self, name: &str) -> String {
         if self.iterations.is_empty() {
-            return format!("{name:<8} no MPC steps");
+            return format!("{name:<9} no MPC steps");
         }
         let q = |v: &[f64], p: f64| quantile(v, p);
         let (it, ms) = (&self.iterations, &self.ms);
         format!(
-            "{name:<8} {:>5} steps | iterations p50 {:>3.0} p95 {:>3.0} p99 {:>3.0} max {:>3.0} | \
+            "{name:<9} {:>5} steps | iterations p50 {:>3.0} p95 {:>3.0} p99 {:>3.0} max {:>3.0} | \
              ms p50 {:>6.1} p95 {:>6.1} p99 {:>6.1} max {:>6.1} | budget-stopped {:>3}, \
              fallbacks {:>3} | success {}/{}",
             it.len(),
@@ -97,11 +92,10 @@ fn main() {
         kind.name()
     );
     let mut all = Steps::default();
-    for (name, specs) in CELLS {
+    for (name, row) in CELL_NAMES.iter().zip(cells(D2_KNOCK_N)) {
         let mut cell = Steps::default();
         for seed in 0..trials {
-            let specs: Vec<String> = specs.iter().map(|s| s.to_string()).collect();
-            let c = trial_config(&s, seed, &specs).expect("cell config");
+            let c = trial_config(&s, seed, &row.disturbances).expect("cell config");
             let t = run_controller(&s, &p, &c, kind).expect("trial runs");
             cell.trials += 1;
             cell.successes += usize::from(t.summary.success);
