@@ -250,17 +250,7 @@ impl ClosedLoopOptions {
             parts.push("oracle: the true state, re-planned on every change".to_owned());
         }
         if let Some(t) = &self.slip_trigger {
-            parts.push(format!(
-                "re-plan when θ_S moves {:.2}° (median of {:.2} s, ≥ {:.2} s apart{})",
-                t.threshold_rad.to_degrees(),
-                t.window_s,
-                t.min_interval_s,
-                if t.refresh_estimate {
-                    ", fresh estimate"
-                } else {
-                    ""
-                }
-            ));
+            parts.push(t.describe());
         }
         parts.push(format!(
             "estimator every {:.2} s; solve budget {} iterations ({} cold){}",

@@ -79,6 +79,27 @@ impl SlipTrigger {
         Ok(())
     }
 
+    /// One line for a table's header: what fires the trigger.
+    pub fn describe(&self) -> String {
+        let encoder = self.encoder_move_m.map_or(String::new(), |m| {
+            format!(
+                " or, past the balance angle, the held gripper moves {:.2} mm",
+                m * 1e3
+            )
+        });
+        format!(
+            "re-plan when θ_S moves {:.2}° (median of {:.2} s){encoder}, ≥ {:.2} s apart{}",
+            self.threshold_rad.to_degrees(),
+            self.window_s,
+            self.min_interval_s,
+            if self.refresh_estimate {
+                ", fresh estimate"
+            } else {
+                ""
+            }
+        )
+    }
+
     /// Whether the gripper moved `moved_m` over the window although the command was held.
     pub fn encoder_fires(&self, moved_m: f64) -> bool {
         self.encoder_move_m.is_some_and(|m| moved_m > m)
