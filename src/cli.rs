@@ -289,6 +289,10 @@ pub struct RobustArgs {
     /// 0.1 s while its command was held (an external force on the tool; 0 = off).
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub slip_trigger_encoder_mm: Option<f64>,
+    /// Modelled solve latency: each MPC command takes effect N plant steps (50 ms each) after
+    /// the sample it was solved from (default 0: in the step that starts at the sample).
+    #[arg(long, value_name = "N")]
+    pub command_delay_steps: Option<usize>,
 }
 
 #[derive(Debug, Args)]

@@ -3,7 +3,9 @@
 use tool_manip::experiments::{
     check_closed_loop, ControllerKind, CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS,
 };
-use tool_manip::simulation::{ClosedLoopOptions, SlipTrigger, TransientGate};
+use tool_manip::simulation::{
+    ClosedLoopOptions, SlipTrigger, TransientGate, MAX_COMMAND_DELAY_STEPS,
+};
 
 use crate::cli::{Controller, RobustArgs};
 use crate::error::CliError;
@@ -36,6 +38,7 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.slip_trigger_interval_s.is_some()
         || a.slip_trigger_no_estimate
         || a.slip_trigger_encoder_mm.is_some()
+        || a.command_delay_steps.is_some()
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
@@ -164,6 +167,16 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         )));
     }
     apply_slip_trigger(&mut o, a)?;
+    if let Some(n) = a.command_delay_steps {
+        if n > MAX_COMMAND_DELAY_STEPS {
+            return Err(invalid(
+                "--command-delay-steps",
+                n,
+                &format!("must be at most {MAX_COMMAND_DELAY_STEPS} (0.5 s)"),
+            ));
+        }
+        o.command_delay_steps = n;
+    }
     check_closed_loop(&o).map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(o)
 }

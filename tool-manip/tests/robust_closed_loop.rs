@@ -376,3 +376,40 @@ fn bad_slip_trigger_options_name_the_field() {
         assert!(e.contains(field), "{field}: {e}");
     }
 }
+
+/// The modelled solve latency: a command solved from the sample at step k acts from step
+/// k + d. With d = 1 (50 ms, above the MPC's measured p99 of ~20 ms) the encoder trigger
+/// still saves the seed-4 knock of `encoder_trigger_reacts_before_the_grasp_slips`; the
+/// gripper follows each new command one plant step later than without the latency.
+#[test]
+fn a_one_step_command_latency_delays_every_command_and_still_saves_the_late_knock() {
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let too_long = ClosedLoopOptions {
+        command_delay_steps: tool_manip::simulation::MAX_COMMAND_DELAY_STEPS + 1,
+        ..ClosedLoopOptions::recommended()
+    };
+    let e = too_long.validate().unwrap_err().to_string();
+    assert!(e.contains("command_delay_steps"), "{e}");
+    let c = tool_manip::experiments::d2_knock_trial(&s, 4, 150.0, -1.10).unwrap();
+    let delayed = ClosedLoopOptions {
+        command_delay_steps: 1,
+        ..ClosedLoopOptions::recommended()
+    };
+    let late = run_closed_loop(&s, &p, &c, &delayed).unwrap();
+    assert!(late.summary.success, "{:?}", late.summary);
+    let now = run_closed_loop(&s, &p, &c, &ClosedLoopOptions::recommended()).unwrap();
+    // The delayed gripper starts towards each new command one plant step later. At 20 s
+    // (before the balance angle, no trigger) only the periodic solve moves it.
+    let x = |r: &tool_manip::simulation::TrialResult, t: f64| {
+        r.rows
+            .iter()
+            .find(|row| (row.t_s - t).abs() < 1e-6)
+            .map(|row| row.gripper_m[0])
+            .unwrap()
+    };
+    let step = |r: &tool_manip::simulation::TrialResult, t: f64| (x(r, t + 0.05) - x(r, t)).abs();
+    assert!(step(&now, 20.0) > 1e-5, "a command at 20 s moves it");
+    assert!(step(&late, 20.0) < 1e-6, "not yet with the latency");
+    assert!(step(&late, 20.05) > 1e-5, "one step later it does");
+}

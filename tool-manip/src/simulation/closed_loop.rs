@@ -158,7 +158,14 @@ pub struct ClosedLoopOptions {
     /// Re-plan at the next plant step when the GelSlim's θ_S moves away from the last
     /// solve's ([`SlipTrigger`]), besides the period.
     pub slip_trigger: Option<SlipTrigger>,
+    /// Modelled solve latency: a solve's command takes effect this many plant steps after
+    /// the sample it was solved from (0 = in the step that starts at the sample, the
+    /// default; at most [`MAX_COMMAND_DELAY_STEPS`]). Until then the previous command holds.
+    pub command_delay_steps: usize,
 }
+
+/// The largest [`ClosedLoopOptions::command_delay_steps`]: half a second at the 20 Hz plant.
+pub const MAX_COMMAND_DELAY_STEPS: usize = 10;
 
 /// The oracle re-plans once θ_O or θ_S has moved this much since its last solve.
 pub const ORACLE_REPLAN_RAD: f64 = 0.1 * std::f64::consts::PI / 180.0;
@@ -171,6 +178,7 @@ impl Default for ClosedLoopOptions {
             estimator_period_s: ESTIMATOR_PERIOD_S,
             oracle: false,
             slip_trigger: None,
+            command_delay_steps: 0,
         }
     }
 }
@@ -252,6 +260,12 @@ impl ClosedLoopOptions {
         if let Some(t) = &self.slip_trigger {
             parts.push(t.describe());
         }
+        if self.command_delay_steps > 0 {
+            parts.push(format!(
+                "commands take effect {} plant steps after their sample",
+                self.command_delay_steps
+            ));
+        }
         parts.push(format!(
             "estimator every {:.2} s; solve budget {} iterations ({} cold){}",
             self.estimator_period_s,
@@ -273,6 +287,15 @@ impl ClosedLoopOptions {
         }
         if let Some(t) = &self.slip_trigger {
             t.validate()?;
+        }
+        if self.command_delay_steps > MAX_COMMAND_DELAY_STEPS {
+            return Err(ClosedLoopError::Invalid {
+                field: "command_delay_steps",
+                reason: format!(
+                    "{} must be at most {MAX_COMMAND_DELAY_STEPS} plant steps",
+                    self.command_delay_steps
+                ),
+            });
         }
         let p = self.estimator_period_s;
         let rates = &crate::mpc::CLOSED_LOOP_RATE_HZ;
@@ -326,6 +349,11 @@ pub struct ClosedLoopController {
     /// their median, so a spike or a NaN sample never reaches it.
     tactile: VecDeque<(f64, f64)>,
     held: Option<GripperCommand>,
+    /// Solved commands not yet in effect: (the `command` call that applies it, command).
+    delayed: VecDeque<(u64, GripperCommand)>,
+    /// `command` calls so far (one per plant step).
+    calls: u64,
+    command_delay_steps: usize,
     last: Option<SolveRecord>,
     /// The true state at the oracle's last solve.
     oracle_last_solve: Option<MpcMeasurement>,
@@ -399,6 +427,9 @@ impl ClosedLoopController {
             tool_gamma_rad: scenario.tool.gamma_rad,
             tactile: VecDeque::new(),
             held: None,
+            delayed: VecDeque::new(),
+            calls: 0,
+            command_delay_steps: options.command_delay_steps,
             last: None,
             oracle_last_solve: None,
             oracle_enabled: options.oracle,
@@ -636,6 +667,14 @@ fn status_text(status: &MpcStatus) -> String {
 }
 
 impl ClosedLoopController {
+    /// Puts a solved command in effect now, or after the modelled latency.
+    fn apply(&mut self, command: GripperCommand) {
+        match self.command_delay_steps {
+            0 => self.held = Some(command),
+            d => self.delayed.push_back((self.calls + d as u64, command)),
+        }
+    }
+
     /// Whether the true state has moved since the oracle's last solve.
     fn oracle_moved(&self, sensed: &Sensed<'_>) -> bool {
         let (Some(last), Some(t)) = (self.oracle_last_solve, sensed.truth) else {
@@ -654,6 +693,14 @@ impl Controller for ClosedLoopController {
     }
 
     fn command(&mut self, time_s: f64, sensed: &Sensed<'_>) -> GripperCommand {
+        self.calls += 1;
+        while let Some(&(due, c)) = self.delayed.front() {
+            if due > self.calls {
+                break;
+            }
+            self.held = Some(c);
+            self.delayed.pop_front();
+        }
         self.record_tactile(sensed.tactile);
         self.record_encoder(sensed.encoder);
         let moved = self.oracle_enabled && self.oracle_moved(sensed);
@@ -688,7 +735,7 @@ impl Controller for ClosedLoopController {
                 let clamped = (scale < 1.0)
                     .then(|| step.knot.and_then(|z| self.clamp_rotation(&z, &m, scale)))
                     .flatten();
-                self.held = Some(clamped.unwrap_or(step.command));
+                self.apply(clamped.unwrap_or(step.command));
                 if self.oracle_enabled {
                     self.oracle_last_solve = Some(m);
                     self.next_solve_s = time_s + self.period_s;

@@ -9,7 +9,10 @@ mod runner;
 mod slip_trigger;
 
 pub use crate::planner::Reference;
-pub use closed_loop::{ClosedLoopController, ClosedLoopError, ClosedLoopOptions, TransientGate};
+pub use closed_loop::{
+    ClosedLoopController, ClosedLoopError, ClosedLoopOptions, TransientGate,
+    MAX_COMMAND_DELAY_STEPS,
+};
 pub use controller::{Controller, Sensed, SolveRecord, Truth};
 pub use disturbance::{
     parse as parse_disturbance, Disturbance, DisturbanceError, ForcePulse, MAX_PULSE_N,
