@@ -160,7 +160,7 @@ impl MpcNlp {
             .targets_mut()
             .copy_from_slice(&p.reference_theta_o_rad);
         if let Some(restoring) = self.restoring_moment_max_nm {
-            let balance_rad = (m.size_m[0] / m.size_m[1]).atan();
+            let balance_rad = m.balance_angle_rad();
             let tipping = self.horizon.moment_max_nm();
             let targets = &p.reference_theta_o_rad;
             self.horizon.set_knot_moment_bounds(|k| {

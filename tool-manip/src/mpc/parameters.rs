@@ -25,6 +25,12 @@ pub struct MpcMeasurement {
 }
 
 impl MpcMeasurement {
+    /// θ_O at which the estimated box's diagonal stands vertical over A, atan(ŵ/ĥ): past it
+    /// the box would fall forward and the tool holds it back.
+    pub fn balance_angle_rad(&self) -> f64 {
+        (self.size_m[0] / self.size_m[1]).atan()
+    }
+
     /// The measurement of §2.12 from the raw readings: θ_T = θ_G^enc + θ_S^tac + γ_T.
     pub fn from_sensors(
         theta_o_est_rad: f64,

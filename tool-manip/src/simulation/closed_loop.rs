@@ -514,10 +514,9 @@ impl ClosedLoopController {
             return true;
         }
         let encoder_fired = self.past_balance
-            && time_s + 1e-9 >= solved_at + t.min_interval_s
             && self
                 .held_encoder_move_m(solved_at)
-                .is_some_and(|m| t.encoder_fires(m));
+                .is_some_and(|m| t.encoder_fires(time_s, m, solved_at));
         if encoder_fired {
             self.trigger_pending = true;
             return true;
@@ -721,7 +720,7 @@ impl Controller for ClosedLoopController {
                 let step = self.mpc.step(time_s, m);
                 self.trigger_pending = false;
                 self.last_solve = Some((time_s, m.theta_s_rad));
-                self.past_balance = m.theta_o_rad > m.size_m[0].atan2(m.size_m[1]);
+                self.past_balance = m.theta_o_rad > m.balance_angle_rad();
                 if let Some(d) = self.steady_deadline.take() {
                     // Validated with the options.
                     let _ = self.mpc.set_deadline(Some(d));

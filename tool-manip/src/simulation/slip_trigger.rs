@@ -100,16 +100,22 @@ impl SlipTrigger {
         )
     }
 
-    /// Whether the gripper moved `moved_m` over the window although the command was held.
-    pub fn encoder_fires(&self, moved_m: f64) -> bool {
-        self.encoder_move_m.is_some_and(|m| moved_m > m)
+    /// Whether the gripper, moving `moved_m` over the window although its command was held
+    /// since the solve at `solved_at_s`, should re-plan at `time_s`.
+    pub fn encoder_fires(&self, time_s: f64, moved_m: f64, solved_at_s: f64) -> bool {
+        self.interval_passed(time_s, solved_at_s)
+            && self.encoder_move_m.is_some_and(|m| moved_m > m)
     }
 
     /// Whether θ_S (`recent_rad`, the median of the last window) has moved from the
     /// last solve's `solved_rad`, solved at `solved_at_s`, enough to re-plan at `time_s`.
     pub fn fires(&self, time_s: f64, recent_rad: f64, solved_rad: f64, solved_at_s: f64) -> bool {
-        time_s + 1e-9 >= solved_at_s + self.min_interval_s
+        self.interval_passed(time_s, solved_at_s)
             && (recent_rad - solved_rad).abs() > self.threshold_rad
+    }
+
+    fn interval_passed(&self, time_s: f64, solved_at_s: f64) -> bool {
+        time_s + 1e-9 >= solved_at_s + self.min_interval_s
     }
 }
 
