@@ -5,11 +5,12 @@ use std::time::Duration;
 
 use ipopt::fd::{check_gradient, check_hessian, check_jacobian, FdOptions};
 use ipopt::Nlp;
-use tool_manip::mechanics::{NR, NV, TH_G, TH_O, TH_T, U_X, U_Y};
+use tool_manip::mechanics::{balance_residuals, NR, NV, TH_G, TH_O, TH_T, U_X, U_Y};
 use tool_manip::mpc::{
     CommandSource, MpcController, MpcMeasurement, MpcNlp, MpcOptions, MpcParameters, MpcStatus,
     MpcStep, SLACKS,
 };
+use tool_manip::planar::{add, rotate};
 use tool_manip::planner::Reference;
 use tool_manip::planner::{plan, Plan, PlannerOptions};
 use tool_manip::rng::Rng;
@@ -71,11 +72,19 @@ fn median(mut v: Vec<f64>) -> f64 {
 #[test]
 fn structure_is_fixed_and_derivatives_match_finite_differences() {
     let s = Scenario::p0();
-    let mut nlp = MpcNlp::new(&s, &MpcOptions::default()).unwrap();
+    let with_offset = MpcOptions {
+        contact_offset: true,
+        ..MpcOptions::default()
+    };
+    let nominal = MpcNlp::new(&s, &MpcOptions::default()).unwrap();
+    assert_eq!(nominal.jacobian_sparsity().nnz(), 46 * 160 + 6 + 4 * 159);
+    let mut nlp = MpcNlp::new(&s, &with_offset).unwrap();
     assert_eq!(nlp.num_variables(), 1444);
     assert_eq!(nlp.num_constraints(), 2560);
     let (jac, hess) = (nlp.jacobian_sparsity(), nlp.hessian_sparsity());
-    assert_eq!(jac.nnz(), 46 * 160 + 6 + 4 * 159);
+    // 47 per knot: E6's f_n entry (s_x − d̂) stays in the pattern for the contact offset d̂,
+    // which MODEL.md's T1 count (46, s_x = 0) drops.
+    assert_eq!(jac.nnz(), 47 * 160 + 6 + 4 * 159);
     assert_eq!(hess.as_ref().map(|h| h.nnz()), Some(12 * 160));
     let mut rng = Rng::new(11);
     for _ in 0..3 {
@@ -87,7 +96,7 @@ fn structure_is_fixed_and_derivatives_match_finite_differences() {
 
     let short = MpcOptions {
         horizon_knots: 10,
-        ..MpcOptions::default()
+        ..with_offset.clone()
     };
     let mut nlp = MpcNlp::new(&s, &short).unwrap();
     let opts = FdOptions::default();
@@ -124,7 +133,8 @@ fn random_parameters(rng: &mut Rng, knots: usize) -> MpcParameters {
             0.0,
             [rng.uniform(0.08, 0.12), rng.uniform(0.13, 0.17)],
             [rng.uniform(-0.01, 0.01), 0.0],
-        ),
+        )
+        .with_contact_offset(rng.uniform(-5e-3, 5e-3)),
         reference_theta_o_rad: (0..knots).map(|_| rng.uniform(0.0, 1.0)).collect(),
     }
 }
@@ -540,6 +550,7 @@ fn restoring_moment_bound_applies_past_the_balance_angle_only() {
     let mut rng = Rng::new(3);
     let mut p = random_parameters(&mut rng, 10);
     p.measurement.size_m = [0.1, 0.15];
+    p.measurement.contact_offset_m = 0.0;
     let balance = (0.1f64 / 0.15).atan();
     p.reference_theta_o_rad = (0..10).map(|k| balance + 0.1 * (k as f64 - 4.5)).collect();
     nlp.set_parameters(&p).unwrap();
@@ -564,4 +575,50 @@ fn restoring_moment_bound_applies_past_the_balance_angle_only() {
         ..options
     };
     assert!(MpcNlp::new(&s, &too_big).is_err());
+}
+
+/// B 4 mm along the tip face from c (x_T): the MPC's knots balance the tool as it now sits,
+/// S and T 4 mm further along −x_T from B, which the nominal tool does not; the command puts
+/// the grasp centre there; and a later step with B back at c re-optimises the same problem.
+#[test]
+fn a_contact_offset_is_planned_with_and_commanded() {
+    let (s, p) = p0_plan();
+    let offset_m = 4e-3;
+    let refused = MpcNlp::new(&s, &MpcOptions::default())
+        .unwrap()
+        .set_parameters(&MpcParameters {
+            measurement: measurement_of(&s, &p.knots[0], 0.0).with_contact_offset(offset_m),
+            reference_theta_o_rad: vec![0.0; 160],
+        })
+        .unwrap_err();
+    assert!(
+        refused.to_string().contains("contact_offset_m"),
+        "{refused}"
+    );
+    let options = MpcOptions {
+        contact_offset: true,
+        ..MpcOptions::default()
+    };
+    let mut mpc = controller(&s, &p, options);
+    let measured = measurement_of(&s, &p.knots[0], 0.0).with_contact_offset(offset_m);
+    let step = mpc.step(0.0, measured);
+    assert!(!step.fallback, "{step:?}");
+    let z: [f64; NV] = step.knot.unwrap();
+    let mut shifted = s.model_params();
+    shifted.tool_grasp_m[0] -= offset_m;
+    shifted.tool_com_m[0] -= offset_m;
+    let with = balance_residuals(&shifted, &z).max_abs();
+    let without = balance_residuals(&s.model_params(), &z).max_abs();
+    assert!(with < 1e-6 && without > 1e-3, "{with} vs {without}");
+
+    let b = add(
+        s.object.pivot_m,
+        rotate(z[TH_O], [s.object.width_m, s.object.height_m]),
+    );
+    let grasp = add(b, rotate(z[TH_T], shifted.tool_grasp_m));
+    let c = &step.command.pose;
+    assert!((c[0] - grasp[0]).abs() < 1e-12 && (c[1] - grasp[1]).abs() < 1e-12);
+
+    let back = mpc.step(PERIOD_S, measurement_of(&s, &z, 0.0));
+    assert!(!back.fallback && back.warm_started, "{back:?}");
 }

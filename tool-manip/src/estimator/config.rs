@@ -41,11 +41,17 @@ pub struct EstimatorConfig {
     /// two accepted samples (the task moves it about 0.2° per 0.5 s sample), or θ_S steps by
     /// more than this (the median of three readings against the median of the five before).
     pub contact_event_rad: f64,
-    /// σ of where B sits on the tip face after a contact event (m, ≥ 0; 0 = no doubt): the
-    /// fit assumes a fixed contact point, so from the event on θ̂_O's variance gets
-    /// (σ_d / |r̂_O|)² on top of the covariance. A uniform position on the 10 mm face is
-    /// 5 mm / √3.
+    /// σ of where B sits on the tip face after a contact event (m, ≥ 0; 0 = no doubt). A
+    /// uniform position on the 10 mm face is 5 mm / √3. Without
+    /// [`Self::estimate_contact_offset`] the fit keeps B at c, and from the event on θ̂_O's
+    /// variance gets (σ_d / |r̂_O|)² on top of the covariance; with it, σ_d is the prior of
+    /// the estimated offset.
     pub contact_offset_std_m: f64,
+    /// From a contact event on, estimate B's place d on the tip face with the rest
+    /// ([`super::Estimate::contact_offset_m`]) instead of only widening θ̂_O's band. Off by
+    /// default: in Table II's trials the short arc after a late event lets tactile noise
+    /// pass for an offset, and the band covers less (docs/table2.md).
+    pub estimate_contact_offset: bool,
 }
 
 impl Default for EstimatorConfig {
@@ -67,6 +73,7 @@ impl Default for EstimatorConfig {
             slip_threshold_sigma: 3.0,
             contact_event_rad: 0.75_f64.to_radians(),
             contact_offset_std_m: 5.0e-3 / 3f64.sqrt(),
+            estimate_contact_offset: false,
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The estimator's output: the latest state with its standard deviations and the
 //! contact-slip monitor \[R13\].
 
-use super::solver::{residual, Linearization, Problem, Shared};
+use super::solver::{residual, Linearization, Problem, Shared, OFFSET};
 
 /// The slip monitor looks at the residuals of this many latest samples, and flags nothing
 /// before this many samples have been accepted: one sample's residual is too noisy, and a
@@ -50,9 +50,15 @@ pub struct Estimate {
     /// the tip has slid centimetres along the box.
     pub std_inflation: f64,
     /// Time of the first contact event ([`super::EstimatorConfig::contact_event_rad`])
-    /// since construction or reset; from then on `theta_o_std_rad` includes the doubt
-    /// about where B sits on the tip face.
+    /// since construction or reset; from then on the fit estimates where B sits on the tip
+    /// face ([`Self::contact_offset_m`]) and `theta_o_std_rad` includes its doubt.
     pub contact_event_s: Option<f64>,
+    /// d̂: B's place on the tip face along x_T, from the contact point c of (6) (m); 0
+    /// before a contact event or without [`super::EstimatorConfig::estimate_contact_offset`].
+    pub contact_offset_m: f64,
+    /// σ of d̂: the prior σ_d ([`super::EstimatorConfig::contact_offset_std_m`]) where
+    /// the geometry cannot tell d from θ_O, smaller where it can.
+    pub contact_offset_std_m: f64,
 }
 
 /// Everything [`Estimate::from_fit`] needs besides the fit itself.
@@ -62,8 +68,8 @@ pub(crate) struct Bookkeeping {
     pub iterations: usize,
     pub slip_threshold_sigma: f64,
     pub contact_event_s: Option<f64>,
-    /// σ_d of B's position on the tip face after a contact event (m).
-    pub contact_offset_std_m: f64,
+    /// σ_d added by hand to θ̂_O's band after an event, |σ_d / r̂_O| (0 when d is fitted).
+    pub contact_offset_doubt_m: f64,
 }
 
 impl Estimate {
@@ -91,7 +97,7 @@ impl Estimate {
         };
         // An offset d of B along the tip face moves p̄_B by d, about |d| / |r_O| in θ_O.
         let doubt_rad = if book.contact_event_s.is_some() {
-            book.contact_offset_std_m / shared[0].hypot(shared[1])
+            book.contact_offset_doubt_m / shared[0].hypot(shared[1])
         } else {
             0.0
         };
@@ -103,6 +109,8 @@ impl Estimate {
             size_std_m: [inflation * shared_std[0], inflation * shared_std[1]],
             pivot_m: [shared[2], problem.floor_height_m],
             pivot_x_std_m: inflation * shared_std[2],
+            contact_offset_m: shared[OFFSET],
+            contact_offset_std_m: inflation * shared_std[OFFSET],
             std_inflation: inflation,
             contact_event_s: book.contact_event_s,
             rms_residual_m,

@@ -84,6 +84,11 @@ pub(crate) struct Sample {
     pub contact_m: Vector2<f64>,
     /// Σ⁻¹, the information of the error of p̄_B (the weight of its residual pair).
     pub information: Matrix2<f64>,
+    /// t = R(θ_T) e_x: the tip face's direction in Σ_W, along which B may have slid.
+    pub tip_face_m: Vector2<f64>,
+    /// Whether B may sit off c in this sample (it comes after a contact event): p_B is then
+    /// p̄_B + d t with the fit's offset d.
+    pub carries_offset: bool,
 }
 
 impl Sample {
@@ -108,11 +113,23 @@ impl Sample {
             measurement_std_m,
             tool_angle_std_rad,
         );
+        let (sin_t, cos_t) = theta_t_rad.sin_cos();
         Some(Self {
             time_s: m.time_s,
             contact_m: Vector2::from(contact),
             information: covariance.try_inverse()?,
+            tip_face_m: Vector2::new(cos_t, sin_t),
+            carries_offset: false,
         })
+    }
+
+    /// ∂p_B/∂d: t after a contact event, 0 before.
+    pub fn offset_direction(&self) -> Vector2<f64> {
+        if self.carries_offset {
+            self.tip_face_m
+        } else {
+            Vector2::zeros()
+        }
     }
 }
 

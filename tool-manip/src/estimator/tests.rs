@@ -374,8 +374,8 @@ fn knocked_history(seed: u64, at: usize, offset_m: f64) -> Vec<Truth> {
 /// A contact event (a knock that moves B 2 mm along the tip face, as Table II's D2 does)
 /// biases θ̂_O by ≈ 2 mm / |r_O| = 0.6°: the fit's own band (residual inflation included)
 /// holds the truth in only 61-74 % of the later samples. The event is declared within two
-/// samples of the knock, and from then on σ includes the doubt about B's place on the
-/// face: ≥ 99 % covered. Without the knock no event is declared on 8 noise seeds.
+/// samples of the knock, and from then on the fit estimates B's place on the face with the
+/// rest, its doubt included in σ: ≥ 90 % covered. Without the knock no event is declared on 8 noise seeds.
 #[test]
 fn a_contact_event_widens_the_band_to_cover_the_offset_it_causes() {
     const AT: usize = 200;
@@ -422,5 +422,37 @@ fn a_contact_event_widens_the_band_to_cover_the_offset_it_causes() {
         let without = covered_after(&run_with(&no_doubt, &knocked), &knocked);
         assert!(with_doubt >= 0.9, "seed {seed}: {with_doubt}");
         assert!(without < 0.8, "seed {seed}: {without}");
+    }
+}
+
+/// After the event the fit estimates d, B's place on the tip face: the face turns against
+/// B's arc as the tool swings (δ from 133° to 165° after the knock), so the geometry pins
+/// d, and θ̂_O loses the bias d / |r_O| that a fixed contact point would give it. 30 s after
+/// the knock d̂ is within 3σ of the truth; at the end σ_d is a fraction of its prior.
+#[test]
+fn a_contact_event_estimates_where_b_sits_on_the_tip_face() {
+    const AT: usize = 200;
+    let config = EstimatorConfig {
+        estimate_contact_offset: true,
+        ..EstimatorConfig::default()
+    };
+    for seed in SEEDS {
+        for offset_m in [2e-3, -3e-3, 5e-3] {
+            let knocked = knocked_history(seed, AT, offset_m);
+            let mut estimator = TactileEstimator::new(config.clone()).unwrap();
+            let estimates = run(&mut estimator, &knocked, &T1);
+            // knocked_history moves the grasp by +offset along x_T: B sits at d = −offset.
+            let within = |e: &Estimate| {
+                (e.contact_offset_m + offset_m).abs() <= 3.0 * e.contact_offset_std_m
+            };
+            let (soon, last) = (&estimates[AT + 60], estimates.last().unwrap());
+            assert!(
+                within(soon) && within(last),
+                "seed {seed}, {offset_m}: {soon:?} {last:?}"
+            );
+            assert!(last.contact_offset_std_m < 0.1 * config.contact_offset_std_m);
+            let error = (last.theta_o_rad - knocked.last().unwrap().theta_o_rad).abs();
+            assert!(error < 3.0 * last.theta_o_std_rad, "seed {seed}: {error}");
+        }
     }
 }

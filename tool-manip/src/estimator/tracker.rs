@@ -10,7 +10,7 @@ use super::config::EstimatorConfig;
 use super::error::EstimatorError;
 use super::estimate::{Bookkeeping, Estimate};
 use super::measurement::{Measurement, Sample, ToolKinematics};
-use super::solver::{solve, Prior, Problem, Shared, Stopping, Workspace};
+use super::solver::{solve, Prior, Problem, Shared, Stopping, Workspace, OFFSET};
 
 /// The tactile estimator (6)-(8) of MODEL.md §2.11, updated once per sample.
 ///
@@ -45,11 +45,18 @@ impl TactileEstimator {
                 config.prior_size_m[0],
                 config.prior_size_m[1],
                 config.prior_pivot_x_m,
+                0.0,
             ),
             information: Shared::new(
                 config.prior_size_std_m.powi(-2),
                 config.prior_size_std_m.powi(-2),
                 config.prior_pivot_std_m.powi(-2),
+                // σ_d = 0: no sample ever carries d, so any weight keeps it at 0.
+                if config.contact_offset_std_m > 0.0 {
+                    config.contact_offset_std_m.powi(-2)
+                } else {
+                    1.0
+                },
             ),
         };
         Ok(Self {
@@ -84,11 +91,12 @@ impl TactileEstimator {
             self.config.measurement_std_m,
             self.config.tool_angle_std_rad,
         );
-        let Some(sample) = Sample::new(m, tool, std_m, angle_std_rad) else {
+        let Some(mut sample) = Sample::new(m, tool, std_m, angle_std_rad) else {
             return self.skip();
         };
+        sample.carries_offset = self.contact_event_s.is_some() && self.offset_is_estimated();
         self.make_room();
-        let theta_rad = self.initial_angle(&sample.contact_m);
+        let theta_rad = self.initial_angle(&sample);
         self.samples.push(sample);
         self.angles_rad.push(theta_rad);
         self.accepted += 1;
@@ -108,8 +116,15 @@ impl TactileEstimator {
             _ => false,
         };
         if self.contact_event_s.is_none() && (theta_s_step || theta_o_event) {
-            // Refit so that the estimate carries the event and its doubt.
+            // The step test sees an event up to two samples late: B may have left c in the
+            // samples its latest median covers. Refit with d in them.
             self.contact_event_s = Some(m.time_s);
+            if self.offset_is_estimated() {
+                let from = self.samples.len().saturating_sub(EVENT_SAMPLES).max(1);
+                for sample in &mut self.samples[from..] {
+                    sample.carries_offset = true;
+                }
+            }
             return Ok(self.refit());
         }
         self.estimate.as_ref().ok_or(EstimatorError::NoEstimate)
@@ -153,7 +168,9 @@ impl TactileEstimator {
         if recent.len() < THETA_S_EVENT_SAMPLES {
             return false;
         }
-        let (before, latest) = recent.make_contiguous().split_at(THETA_S_EVENT_SAMPLES - 3);
+        let (before, latest) = recent
+            .make_contiguous()
+            .split_at(THETA_S_EVENT_SAMPLES - EVENT_SAMPLES);
         (median(latest) - median(before)).abs() > self.config.contact_event_rad
     }
 
@@ -179,13 +196,20 @@ impl TactileEstimator {
         }
     }
 
-    /// The angle of p̄_B − p_A relative to r_O, unwrapped next to the previous angle (0 for
-    /// the gauge sample). Exact for noise-free data, so GN starts in its quadratic region.
-    fn initial_angle(&self, contact_m: &Vector2<f64>) -> f64 {
+    /// Whether a contact event opens the offset d (configured, and σ_d > 0).
+    fn offset_is_estimated(&self) -> bool {
+        self.config.estimate_contact_offset && self.config.contact_offset_std_m > 0.0
+    }
+
+    /// The angle of p_B − p_A relative to r_O (p_B = p̄_B + d t with the current d),
+    /// unwrapped next to the previous angle (0 for the gauge sample). Exact for noise-free
+    /// data, so GN starts in its quadratic region.
+    fn initial_angle(&self, sample: &Sample) -> f64 {
         let Some(&previous) = self.angles_rad.last() else {
             return 0.0;
         };
         let size = self.shared.fixed_rows::<2>(0).into_owned();
+        let contact_m = sample.contact_m + sample.offset_direction() * self.shared[OFFSET];
         let arm = contact_m - Vector2::new(self.shared[2], self.config.floor_height_m);
         let closed_form = (size.x * arm.y - size.y * arm.x).atan2(size.dot(&arm));
         previous + wrap_to_pi(closed_form - previous)
@@ -214,7 +238,12 @@ impl TactileEstimator {
             iterations,
             slip_threshold_sigma: self.config.slip_threshold_sigma,
             contact_event_s: self.contact_event_s,
-            contact_offset_std_m: self.config.contact_offset_std_m,
+            // Widen the band by hand only where d is not in the fit.
+            contact_offset_doubt_m: if self.offset_is_estimated() {
+                0.0
+            } else {
+                self.config.contact_offset_std_m
+            },
         };
         let estimate = Estimate::from_fit(
             &problem,
@@ -231,8 +260,10 @@ impl TactileEstimator {
 /// estimate (noise-only histories jump up to 4.5 σ where σ is large).
 const THETA_O_EVENT_SIGMAS: f64 = 6.0;
 
-/// θ_S readings the step test looks at: five, then the latest three.
+/// θ_S readings the step test looks at: five, then the latest [`EVENT_SAMPLES`].
 const THETA_S_EVENT_SAMPLES: usize = 8;
+/// The latest samples the θ_S step test compares with the ones before.
+const EVENT_SAMPLES: usize = 3;
 
 fn median(values: &[f64]) -> f64 {
     let mut v = values.to_vec();

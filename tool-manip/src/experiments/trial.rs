@@ -100,6 +100,7 @@ pub fn run_closed_loop(
     let mut c = c.clone();
     c.estimator_period_s = options.estimator_period_s;
     c.oracle = options.oracle;
+    c.estimator.estimate_contact_offset = options.contact_offset;
     run_trial(nominal, plan, &c, |s, reference, start| {
         ClosedLoopController::with_options(s, reference, start, options.clone())
             .map(|c| Box::new(c) as Box<dyn crate::simulation::Controller>)

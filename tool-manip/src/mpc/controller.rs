@@ -24,7 +24,7 @@ use crate::mechanics::NV;
 use crate::planner::Reference;
 use crate::scenario::Scenario;
 
-use super::command::CommandGeometry;
+use super::command::{CommandGeometry, ObjectEstimate};
 use super::error::MpcError;
 use super::nlp::{MpcCost, MpcNlp, SLACKS};
 use super::options::{MpcOptions, Regime};
@@ -199,6 +199,7 @@ impl MpcController {
             theta_s_rad: 0.0,
             size_m: [scenario.object.width_m, scenario.object.height_m],
             pivot_m: scenario.object.pivot_m,
+            contact_offset_m: 0.0,
         };
         Ok(Self {
             geometry: CommandGeometry::new(scenario),
@@ -438,7 +439,7 @@ impl MpcController {
         let knot: [f64; NV] = x[..NV].try_into().expect("NV-sized knot");
         let Some(command) = self
             .geometry
-            .knot_command(&knot, measured.pivot_m, measured.size_m)
+            .knot_command(&knot, ObjectEstimate::of(measured))
         else {
             return Err(MpcStatus::InvalidProblem(StepProblem::NotFinite));
         };
@@ -539,7 +540,9 @@ impl MpcController {
         let layout = self.nlp.layout();
         let k = shift.min(layout.knots - 1);
         shifted.copy_from_slice(&previous.solution.x[NV * k..NV * (k + 1)]);
-        let command = self.geometry.knot_command(&shifted, m.pivot_m, m.size_m)?;
+        let command = self
+            .geometry
+            .knot_command(&shifted, ObjectEstimate::of(&m))?;
         Some((command, shift, shifted))
     }
 
@@ -548,7 +551,14 @@ impl MpcController {
     fn reference_hold(&self, time_s: f64) -> GripperCommand {
         let z = self.horizon.knot_at(time_s);
         self.geometry
-            .knot_command(&z, self.nominal_pivot_m, self.nominal_size_m)
+            .knot_command(
+                &z,
+                ObjectEstimate {
+                    pivot_m: self.nominal_pivot_m,
+                    size_m: self.nominal_size_m,
+                    contact_offset_m: 0.0,
+                },
+            )
             .map_or(GripperCommand::hold([0.0; 3]), |c| {
                 GripperCommand::hold(c.pose)
             })

@@ -36,7 +36,7 @@ pub mod options;
 pub mod parameters;
 pub mod shift;
 
-pub use command::CommandGeometry;
+pub use command::{CommandGeometry, ObjectEstimate};
 pub use controller::{CommandSource, MpcController, MpcStatus, MpcStep, StepProblem};
 pub use error::{MpcError, ReferenceError};
 pub use nlp::{mpc_rate_bounds_rad, MpcCost, MpcLayout, MpcNlp, SLACKS};

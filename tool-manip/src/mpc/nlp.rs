@@ -3,9 +3,10 @@
 //! then σ_O⁺, σ_O⁻, σ_T⁺, σ_T⁻), 16N rows (14 per knot, then the rate rows of the N
 //! intervals t→t+1, …, t+N−1→t+N; the first reads θ_{t+1} + σ⁺ − σ⁻ within θ_t ± Δ).
 //!
-//! The measured θ_S, ŵ and ĥ are constants of the knot model; the reference θ̄_O is a
-//! constant of the cost. Hence the sparsity never changes between steps and Ipopt
-//! re-optimises (keeping MUMPS's analysis).
+//! The measured θ_S, ŵ, ĥ and B's offset d̂ along the tip face are constants of the knot
+//! model (d̂ moves S and T relative to B: s − d̂ e_x, t − d̂ e_x, so E6's f_n entry is always
+//! in the pattern); the reference θ̄_O is a constant of the cost. Hence the sparsity never
+//! changes between steps and Ipopt re-optimises (keeping the KKT analysis).
 
 use crate::horizon::{
     knot_variable_bounds, CostParts, HorizonLayout, HorizonNlp, HorizonSpec, StageCost,
@@ -20,7 +21,7 @@ pub use crate::horizon::{
 
 use super::error::MpcError;
 use super::options::MpcOptions;
-use super::parameters::MpcParameters;
+use super::parameters::{MpcMeasurement, MpcParameters};
 
 /// The MPC's layout: a horizon with an elastic start.
 pub type MpcLayout = HorizonLayout;
@@ -46,6 +47,18 @@ pub struct MpcNlp {
     first_rate_scale: f64,
     /// [`MpcOptions::restoring_moment_max_nm`].
     restoring_moment_max_nm: Option<f64>,
+    /// [`MpcOptions::contact_offset`].
+    contact_offset: bool,
+}
+
+/// The knot model of `p`, with E6's f_n entry kept whatever s_x if the contact offset is a
+/// parameter (so the pattern does not depend on it).
+fn knot_model(p: &ModelParams, contact_offset: bool) -> KnotModel {
+    if contact_offset {
+        KnotModel::with_full_pattern(p)
+    } else {
+        KnotModel::new(p)
+    }
 }
 
 crate::forward_horizon_nlp!(MpcNlp, horizon);
@@ -70,7 +83,7 @@ impl MpcNlp {
         let knots = options.horizon_knots;
         let horizon = HorizonNlp::new(HorizonSpec {
             layout: HorizonLayout::elastic(knots),
-            model: KnotModel::new(&nominal),
+            model: knot_model(&nominal, options.contact_offset),
             cost: StageCost {
                 q_theta_o: options.q_m,
                 r: options.r,
@@ -91,6 +104,7 @@ impl MpcNlp {
             nominal,
             first_rate_scale: 1.0,
             restoring_moment_max_nm: options.restoring_moment_max_nm,
+            contact_offset: options.contact_offset,
         })
     }
 
@@ -148,7 +162,13 @@ impl MpcNlp {
         if p.reference_theta_o_rad.iter().any(|v| !v.is_finite()) {
             return Err(MpcError::invalid("reference_theta_o_rad", "not finite"));
         }
-        let model = KnotModel::new(&self.step_params(m.size_m, m.theta_s_rad));
+        if m.contact_offset_m != 0.0 && !self.contact_offset {
+            return Err(MpcError::invalid(
+                "contact_offset_m",
+                "needs MpcOptions::contact_offset (the knot rows' pattern)",
+            ));
+        }
+        let model = knot_model(&self.step_params(m), self.contact_offset);
         let start = [m.theta_o_rad, m.theta_t_rad];
         if !self.horizon.set_model(model, start, self.first_rate_scale) {
             return Err(MpcError::invalid(
@@ -237,15 +257,20 @@ impl MpcNlp {
     }
 
     /// Knot constants of a step: the measured size (the COM keeps its place relative to
-    /// the size, as for a scenario resized without a COM) and in-grasp rotation.
-    fn step_params(&self, size_m: [f64; 2], theta_s_rad: f64) -> ModelParams {
+    /// the size, as for a scenario resized without a COM), in-grasp rotation, and B's place
+    /// d̂ on the tip face (Σ_T's origin moves to B, so s and t move by −d̂ along x_T).
+    fn step_params(&self, m: &MpcMeasurement) -> ModelParams {
         let n = &self.nominal;
+        let size_m = m.size_m;
         let scale = [size_m[0] / n.object_width_m, size_m[1] / n.object_height_m];
+        let d = m.contact_offset_m;
         ModelParams {
             object_width_m: size_m[0],
             object_height_m: size_m[1],
             object_com_m: [n.object_com_m[0] * scale[0], n.object_com_m[1] * scale[1]],
-            theta_s_rad,
+            theta_s_rad: m.theta_s_rad,
+            tool_grasp_m: [n.tool_grasp_m[0] - d, n.tool_grasp_m[1]],
+            tool_com_m: [n.tool_com_m[0] - d, n.tool_com_m[1]],
             ..n.clone()
         }
     }

@@ -53,6 +53,11 @@ pub struct MpcOptions {
     /// box and hurts once it holds it back (docs/table2.md); > 0, so the E6 rows stay
     /// ranged (an equality would change Ipopt's structure whenever the phase boundary moves).
     pub restoring_moment_max_nm: Option<f64>,
+    /// Accept B's offset d̂ along the tip face ([`super::MpcMeasurement::contact_offset_m`])
+    /// as a parameter of the knot rows: E6's f_n entry (s_x − d̂) is then always in the
+    /// pattern. Off: the pattern drops it for a tool with s_x = 0 (MODEL.md's counts) and
+    /// a measurement with d̂ ≠ 0 is refused.
+    pub contact_offset: bool,
     pub solver: MpcSolverOptions,
 }
 
@@ -70,6 +75,7 @@ impl Default for MpcOptions {
             friction_margin: 0.0,
             moment_max_nm: None,
             restoring_moment_max_nm: None,
+            contact_offset: false,
             solver: MpcSolverOptions::default(),
         }
     }

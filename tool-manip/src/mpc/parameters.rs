@@ -22,6 +22,9 @@ pub struct MpcMeasurement {
     pub size_m: [f64; 2],
     /// p̂_A, the estimated pivot.
     pub pivot_m: [f64; 2],
+    /// d̂: where B touches the tip face, along x_T from the contact point c (m; 0 = at c,
+    /// as the paper assumes). Moves S and T relative to B in the knot rows and the command.
+    pub contact_offset_m: f64,
 }
 
 impl MpcMeasurement {
@@ -31,7 +34,16 @@ impl MpcMeasurement {
         (self.size_m[0] / self.size_m[1]).atan()
     }
 
-    /// The measurement of §2.12 from the raw readings: θ_T = θ_G^enc + θ_S^tac + γ_T.
+    /// The same measurement with B at `contact_offset_m` along the tip face.
+    pub fn with_contact_offset(self, contact_offset_m: f64) -> Self {
+        Self {
+            contact_offset_m,
+            ..self
+        }
+    }
+
+    /// The measurement of §2.12 from the raw readings: θ_T = θ_G^enc + θ_S^tac + γ_T; B at
+    /// the contact point c (see [`Self::with_contact_offset`]).
     pub fn from_sensors(
         theta_o_est_rad: f64,
         theta_g_enc_rad: f64,
@@ -47,6 +59,7 @@ impl MpcMeasurement {
             theta_s_rad: theta_s_tac_rad,
             size_m,
             pivot_m,
+            contact_offset_m: 0.0,
         }
     }
 
@@ -59,6 +72,7 @@ impl MpcMeasurement {
             ("theta_s_rad", self.theta_s_rad),
             ("pivot_m", self.pivot_m[0]),
             ("pivot_m", self.pivot_m[1]),
+            ("contact_offset_m", self.contact_offset_m),
         ];
         if let Some((name, _)) = finite.iter().find(|(_, v)| !v.is_finite()) {
             return Some(name);

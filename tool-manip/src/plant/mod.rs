@@ -50,6 +50,7 @@ mod tests;
 
 pub use config::PlantConfig;
 pub use contact::ContactPair;
+pub(crate) use controller::wrap_angle;
 pub use controller::GripperCommand;
 pub use driver::{
     grasp_pose, initial_state, tip_to_b_distance_m, ContactMode, ContactReport, ExternalForce,

@@ -11,7 +11,9 @@
 use std::collections::VecDeque;
 
 use crate::mechanics::{NV, TH_G, TH_T};
-use crate::mpc::{CommandGeometry, MpcController, MpcError, MpcMeasurement, MpcOptions, MpcStatus};
+use crate::mpc::{
+    CommandGeometry, MpcController, MpcError, MpcMeasurement, MpcOptions, MpcStatus, ObjectEstimate,
+};
 use crate::plant::GripperCommand;
 use crate::scenario::Scenario;
 
@@ -162,6 +164,13 @@ pub struct ClosedLoopOptions {
     /// the sample it was solved from (0 = in the step that starts at the sample, the
     /// default; at most [`MAX_COMMAND_DELAY_STEPS`]). Until then the previous command holds.
     pub command_delay_steps: usize,
+    /// After a contact event the estimator estimates where B touches the tip face
+    /// ([`crate::estimator::EstimatorConfig::estimate_contact_offset`]) and the MPC plans
+    /// with it (knot rows and command; sets [`MpcOptions::contact_offset`]). Off (the
+    /// default, and `recommended()`): B stays at the contact point c, as in the paper; on
+    /// Table II's seeds 0-9 it changed no outcome and lowered the band coverage
+    /// (docs/table2.md).
+    pub contact_offset: bool,
 }
 
 /// The largest [`ClosedLoopOptions::command_delay_steps`]: half a second at the 20 Hz plant.
@@ -179,6 +188,7 @@ impl Default for ClosedLoopOptions {
             oracle: false,
             slip_trigger: None,
             command_delay_steps: 0,
+            contact_offset: false,
         }
     }
 }
@@ -259,6 +269,9 @@ impl ClosedLoopOptions {
         }
         if let Some(t) = &self.slip_trigger {
             parts.push(t.describe());
+        }
+        if self.contact_offset {
+            parts.push("B's place on the tip face estimated after a contact event".to_owned());
         }
         if self.command_delay_steps > 0 {
             parts.push(format!(
@@ -345,6 +358,10 @@ pub struct ClosedLoopController {
     period_s: f64,
     next_solve_s: f64,
     tool_gamma_rad: f64,
+    /// [`ClosedLoopOptions::contact_offset`].
+    contact_offset: bool,
+    /// Half the tip face's width: |d̂| beyond it would put B off the face.
+    tip_half_width_m: f64,
     /// Recent finite GelSlim readings (capture times and values): the MPC gets
     /// their median, so a spike or a NaN sample never reaches it.
     tactile: VecDeque<(f64, f64)>,
@@ -405,7 +422,11 @@ impl ClosedLoopController {
             .slip_trigger
             .map_or(history_s, |t| history_s.max(t.window_s));
         let steady = options.mpc.deadline;
-        let mut mpc = MpcController::new(scenario, reference.clone(), options.mpc)?;
+        let mpc_options = MpcOptions {
+            contact_offset: options.mpc.contact_offset || options.contact_offset,
+            ..options.mpc.clone()
+        };
+        let mut mpc = MpcController::new(scenario, reference.clone(), mpc_options)?;
         let steady_deadline = steady.filter(|&d| d < FIRST_SOLVE_BUDGET);
         if steady_deadline.is_some() {
             mpc.set_deadline(Some(FIRST_SOLVE_BUDGET))?;
@@ -425,6 +446,8 @@ impl ClosedLoopController {
             period_s,
             next_solve_s: period_s,
             tool_gamma_rad: scenario.tool.gamma_rad,
+            contact_offset: options.contact_offset,
+            tip_half_width_m: 0.5 * scenario.tool.tip_width_m,
             tactile: VecDeque::new(),
             held: None,
             delayed: VecDeque::new(),
@@ -569,7 +592,7 @@ impl ClosedLoopController {
         let mut limited = *z;
         limited[TH_T] = z[TH_T].clamp(m.theta_t_rad - limit, m.theta_t_rad + limit);
         limited[TH_G] = limited[TH_T] - offset;
-        self.geometry.knot_command(&limited, m.pivot_m, m.size_m)
+        self.geometry.knot_command(&limited, ObjectEstimate::of(m))
     }
 
     /// `command` with its pose moved `press_m` along the tool axis towards the tip (the
@@ -632,25 +655,39 @@ impl ClosedLoopController {
     fn measurement(&mut self, sensed: &Sensed<'_>) -> Option<MpcMeasurement> {
         if self.oracle_enabled {
             let t = sensed.truth?;
-            return Some(MpcMeasurement::from_sensors(
+            let m = MpcMeasurement::from_sensors(
                 t.theta_o_rad,
                 t.theta_g_rad,
                 t.theta_s_rad,
                 self.tool_gamma_rad,
                 t.size_m,
                 t.pivot_m,
-            ));
+            );
+            return Some(self.with_offset(m, t.contact_offset_m));
         }
         let estimate = sensed.estimate?;
         let encoder = sensed.encoder?;
-        Some(MpcMeasurement::from_sensors(
+        let m = MpcMeasurement::from_sensors(
             estimate.theta_o_rad,
             encoder.pose[2],
             self.theta_s_median_rad(),
             self.tool_gamma_rad,
             estimate.size_m,
             estimate.pivot_m,
-        ))
+        );
+        let offset = estimate
+            .contact_event_s
+            .map_or(0.0, |_| estimate.contact_offset_m);
+        Some(self.with_offset(m, offset))
+    }
+
+    /// `m` with B at `offset_m` on the tip face, kept on the face, if the options use it.
+    fn with_offset(&self, m: MpcMeasurement, offset_m: f64) -> MpcMeasurement {
+        if !self.contact_offset || !offset_m.is_finite() {
+            return m;
+        }
+        let half = self.tip_half_width_m;
+        m.with_contact_offset(offset_m.clamp(-half, half))
     }
 }
 

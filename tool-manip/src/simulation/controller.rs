@@ -26,6 +26,8 @@ pub struct Truth {
     pub size_m: [f64; 2],
     pub theta_g_rad: f64,
     pub theta_s_rad: f64,
+    /// Where B touches the tip face, along x_T from the tip centre c (m).
+    pub contact_offset_m: f64,
 }
 
 /// One controller solve, for the trial's rows.

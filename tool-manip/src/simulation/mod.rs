@@ -7,6 +7,7 @@ mod disturbance;
 mod open_loop;
 mod runner;
 mod slip_trigger;
+mod weight_estimate;
 
 pub use crate::planner::Reference;
 pub use closed_loop::{
@@ -24,3 +25,4 @@ pub use runner::{
     ESTIMATOR_PERIOD_S, MAX_TRIAL_S, SUCCESS_TOLERANCE_RAD,
 };
 pub use slip_trigger::SlipTrigger;
+pub use weight_estimate::{WeightEstimator, WeightSample};

@@ -215,10 +215,13 @@ pub struct TrialSummary {
     /// Share of those updates whose 95 % band θ̂_O ± 1.96σ holds the true θ_O: about 0.95
     /// when the estimator's σ is honest (NaN without updates).
     pub estimator_band_coverage: f64,
+    /// The estimator's d̂ at the end, where B touches the tip face along x_T from the
+    /// contact point c (m), if it estimates it and a contact event opened it.
+    pub estimator_contact_offset_m: Option<f64>,
     /// Whether the estimator's slip monitor flagged slip at any update before a failure.
     pub estimator_slip_flagged: bool,
-    /// When the estimator first declared a contact event (its θ̂_O σ includes the doubt
-    /// about B's place on the tip face from then on), if it did.
+    /// When the estimator first declared a contact event (from then on it estimates B's place
+    /// on the tip face, and θ̂_O's σ includes its doubt), if it did.
     pub estimator_contact_event_s: Option<f64>,
     pub estimator_updates: usize,
     pub plant_steps: usize,
@@ -588,7 +591,7 @@ fn row(
         est_pivot_x_m: estimate.map_or(f64::NAN, |e| e.pivot_m[0]),
         est_size_m: estimate.map_or([f64::NAN; 2], |e| e.size_m),
         tool_contact: tool_contact_features(report),
-        b_tip_offset_m: b_tip_offset_m(report, plant_scenario),
+        b_tip_offset_m: b_tip_offset_m(&report.q, plant_scenario),
     }
 }
 
@@ -596,6 +599,7 @@ fn truth(state: &PlantState, pivot_m: [f64; 2], plant_scenario: &Scenario) -> Tr
     let [_, _, theta_g] = state.gripper();
     let [_, _, theta_t] = state.tool();
     Truth {
+        contact_offset_m: b_tip_offset_m(&state.q, plant_scenario),
         theta_o_rad: state.object()[2],
         pivot_m,
         size_m: [
@@ -631,11 +635,11 @@ fn tool_contact_features(report: &StepReport) -> String {
 }
 
 /// x_T of B in the tip frame Σ_T (origin at the tip centre).
-fn b_tip_offset_m(report: &StepReport, plant_scenario: &Scenario) -> f64 {
+fn b_tip_offset_m(q: &[f64; crate::plant::NQ], plant_scenario: &Scenario) -> f64 {
     let o = &plant_scenario.object;
-    let [x_a, y_a, theta_o] = [report.q[OBJECT], report.q[OBJECT + 1], report.q[OBJECT + 2]];
+    let [x_a, y_a, theta_o] = [q[OBJECT], q[OBJECT + 1], q[OBJECT + 2]];
     let b = rotate(theta_o, [o.width_m, o.height_m]);
-    let [x_c, y_c, theta_t] = [report.q[TOOL], report.q[TOOL + 1], report.q[TOOL + 2]];
+    let [x_c, y_c, theta_t] = [q[TOOL], q[TOOL + 1], q[TOOL + 2]];
     rotate(-theta_t, [x_a + b[0] - x_c, y_a + b[1] - y_c])[0]
 }
 
@@ -690,6 +694,12 @@ fn summarise(
             .estimator
             .estimate()
             .and_then(|e| e.contact_event_s),
+        estimator_contact_offset_m: perception
+            .estimator
+            .estimate()
+            .filter(|e| e.contact_event_s.is_some())
+            .filter(|_| perception.estimator.config().estimate_contact_offset)
+            .map(|e| e.contact_offset_m),
         estimator_updates: errors.len(),
         plant_steps: steps,
         plant_solver_reduced_accuracy_steps: reduced,
