@@ -172,6 +172,11 @@ pub struct SimulateArgs {
     /// the controller keeps the nominal scenario.
     #[arg(long)]
     pub randomize: bool,
+    /// Override one key of the simulated plant's scenario only (after --randomize), e.g.
+    /// `--plant-set object.mass_kg=0.39`: a plant that differs from the model the
+    /// controllers plan with. Repeatable; the same keys and values as --set.
+    #[arg(long = "plant-set", value_name = "KEY=VALUE")]
+    pub plant_set: Vec<String>,
     /// Probability that a GelSlim sample is missing.
     #[arg(long, value_name = "P", default_value_t = 0.0)]
     pub tactile_dropout: f64,
@@ -293,6 +298,14 @@ pub struct RobustArgs {
     /// the sample it was solved from (default 0: in the step that starts at the sample).
     #[arg(long, value_name = "N")]
     pub command_delay_steps: Option<usize>,
+    /// After a contact event, estimate where B touches the tip face and plan with it
+    /// (the estimator's fourth shared unknown and the MPC's offset parameter).
+    #[arg(long)]
+    pub contact_offset: bool,
+    /// Offset-free action: estimate the object's mass from the stiffness force that holds
+    /// the lifted box, and plan with it.
+    #[arg(long)]
+    pub weight_estimate: bool,
 }
 
 #[derive(Debug, Args)]

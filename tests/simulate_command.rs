@@ -108,6 +108,12 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
             vec!["--controller", "closed-loop", "--estimator-rate-hz", "100"],
             "--estimator-rate-hz",
         ),
+        (vec!["--weight-estimate"], "closed-loop"),
+        (vec!["--contact-offset"], "closed-loop"),
+        (vec!["--plant-set", "object.mass_kg=-1"], "--plant-set"),
+        (vec!["--plant-set", "object.mass_kg=-1"], "object.mass_kg"),
+        (vec!["--plant-set", "object.nonsense=1"], "object.nonsense"),
+        (vec!["--plant-set", "floor.mu=NaN"], "--plant-set"),
     ] {
         let mut all = vec!["simulate", "--duration", "1"];
         all.extend(args.iter().copied());
@@ -115,4 +121,31 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
         assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
     }
+}
+
+/// `--plant-set` changes the simulated plant only: the summary reports the plant's mass, and
+/// the closed loop's weight estimate is in the summary only when asked for.
+#[test]
+fn plant_set_changes_the_plant_not_the_model() {
+    let scratch = Scratch::new("simulate-plant-set");
+    let out = run_in(
+        scratch.path(),
+        &[
+            "simulate",
+            "--controller",
+            "closed-loop",
+            "--weight-estimate",
+            "--plant-set",
+            "object.mass_kg=0.45",
+            "--duration",
+            "1",
+            "--out",
+            "sim",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let s = summary(&scratch.path().join("sim"));
+    assert_eq!(s["summary"]["plant"]["object_mass_kg"], 0.45, "{s}");
+    assert_eq!(s["scenario"]["object"]["mass_kg"], 0.3, "{s}");
+    assert!(s["summary"]["controller_object_mass_ratio"].is_f64(), "{s}");
 }

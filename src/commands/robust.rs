@@ -39,6 +39,8 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.slip_trigger_no_estimate
         || a.slip_trigger_encoder_mm.is_some()
         || a.command_delay_steps.is_some()
+        || a.contact_offset
+        || a.weight_estimate
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
@@ -177,6 +179,8 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         }
         o.command_delay_steps = n;
     }
+    o.contact_offset |= a.contact_offset;
+    o.weight_estimate |= a.weight_estimate;
     check_closed_loop(&o).map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(o)
 }

@@ -70,6 +70,17 @@ fn trial_config(
         config.plant = r.config(&config.plant);
         config.plant_scenario = r.scenario;
     }
+    let plant_set = |e: &dyn std::fmt::Display| CliError::InvalidInput(format!("--plant-set: {e}"));
+    for spec in &args.plant_set {
+        config
+            .plant_scenario
+            .apply_override(spec)
+            .map_err(|e| plant_set(&e))?;
+    }
+    config
+        .plant_scenario
+        .validate()
+        .map_err(|e| plant_set(&e))?;
     for spec in &args.disturbances {
         let d =
             parse_disturbance(spec, scenario).map_err(|e| CliError::InvalidInput(e.to_string()))?;

@@ -271,7 +271,7 @@ fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliErr
     let robust = kinds.contains(&ControllerKind::ClosedLoop);
     if super::robust::any(&args.robust) && !robust {
         return Err(CliError::InvalidInput(
-            "the --mpc-* and --transient-* flags change the closed-loop column: add it to --controllers".into(),
+            "the closed loop's flags (--mpc-*, --transient-*, --slip-trigger-*, --command-delay-steps, --contact-offset, --weight-estimate) change the closed-loop column: add it to --controllers".into(),
         ));
     }
     let mut out = Vec::new();

@@ -134,7 +134,8 @@ fn random_parameters(rng: &mut Rng, knots: usize) -> MpcParameters {
             [rng.uniform(0.08, 0.12), rng.uniform(0.13, 0.17)],
             [rng.uniform(-0.01, 0.01), 0.0],
         )
-        .with_contact_offset(rng.uniform(-5e-3, 5e-3)),
+        .with_contact_offset(rng.uniform(-5e-3, 5e-3))
+        .with_object_mass_ratio(rng.uniform(0.5, 1.8)),
         reference_theta_o_rad: (0..knots).map(|_| rng.uniform(0.0, 1.0)).collect(),
     }
 }
@@ -365,6 +366,15 @@ fn faults_fall_back_to_finite_commands() {
     let step = mpc.step(f64::NAN, measured);
     assert_eq!(step.status, MpcStatus::InvalidMeasurement("time_s"));
     assert_command_ok(&s, &step);
+    for ratio in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let step = mpc.step(3.0 * PERIOD_S, measured.with_object_mass_ratio(ratio));
+        assert_eq!(
+            step.status,
+            MpcStatus::InvalidMeasurement("object_mass_ratio"),
+            "{ratio}"
+        );
+        assert_command_ok(&s, &step);
+    }
 
     // Recovery: the limit lifted, the next step solves warm from the old solution.
     mpc.set_max_iterations(MpcOptions::default().solver.max_iter)

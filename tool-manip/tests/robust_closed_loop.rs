@@ -413,3 +413,29 @@ fn a_one_step_command_latency_delays_every_command_and_still_saves_the_late_knoc
     assert!(step(&late, 20.0) < 1e-6, "not yet with the latency");
     assert!(step(&late, 20.05) > 1e-5, "one step later it does");
 }
+
+/// Offset-free action on the object's weight: a box 1.5× (and 0.5×) the model's mass.
+/// With the nominal mass the MPC never lifts the heavy box (its lift force is the light
+/// model's; the box is declared fallen at 15 s) and leaves the light one 7° short of the
+/// goal; with the weight estimate both reach it, and the estimated ratio is within 12 % of
+/// the truth.
+#[test]
+fn the_weight_estimate_tracks_a_heavier_and_a_lighter_box() {
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let weighed = ClosedLoopOptions {
+        weight_estimate: true,
+        ..ClosedLoopOptions::recommended()
+    };
+    for factor in [1.5, 0.5] {
+        let mut c = TrialConfig::new(&s);
+        c.plant_scenario.object.mass_kg *= factor;
+        let nominal = run_closed_loop(&s, &p, &c, &ClosedLoopOptions::recommended()).unwrap();
+        assert!(!nominal.summary.success, "{factor}: {:?}", nominal.summary);
+        assert_eq!(nominal.summary.controller_object_mass_ratio, None);
+        let r = run_closed_loop(&s, &p, &c, &weighed).unwrap();
+        assert!(r.summary.success, "{factor}: {:?}", r.summary);
+        let ratio = r.summary.controller_object_mass_ratio.unwrap();
+        assert!((ratio / factor - 1.0).abs() < 0.12, "{factor}: {ratio}");
+    }
+}

@@ -101,9 +101,12 @@ pub fn run_closed_loop(
     c.estimator_period_s = options.estimator_period_s;
     c.oracle = options.oracle;
     c.estimator.estimate_contact_offset = options.contact_offset;
+    let plant = c.plant.clone();
     run_trial(nominal, plan, &c, |s, reference, start| {
         ClosedLoopController::with_options(s, reference, start, options.clone())
-            .map(|c| Box::new(c) as Box<dyn crate::simulation::Controller>)
+            .map(|ctl| {
+                Box::new(ctl.with_robot(&plant, s)) as Box<dyn crate::simulation::Controller>
+            })
             .map_err(TrialError::ClosedLoop)
     })
 }

@@ -200,6 +200,7 @@ impl MpcController {
             size_m: [scenario.object.width_m, scenario.object.height_m],
             pivot_m: scenario.object.pivot_m,
             contact_offset_m: 0.0,
+            object_mass_ratio: 1.0,
         };
         Ok(Self {
             geometry: CommandGeometry::new(scenario),

@@ -257,8 +257,9 @@ impl MpcNlp {
     }
 
     /// Knot constants of a step: the measured size (the COM keeps its place relative to
-    /// the size, as for a scenario resized without a COM), in-grasp rotation, and B's place
-    /// d̂ on the tip face (Σ_T's origin moves to B, so s and t move by −d̂ along x_T).
+    /// the size, as for a scenario resized without a COM), in-grasp rotation, the estimated
+    /// mass, and B's place d̂ on the tip face (Σ_T's origin moves to B, so s and t move by
+    /// −d̂ along x_T).
     fn step_params(&self, m: &MpcMeasurement) -> ModelParams {
         let n = &self.nominal;
         let size_m = m.size_m;
@@ -269,6 +270,7 @@ impl MpcNlp {
             object_height_m: size_m[1],
             object_com_m: [n.object_com_m[0] * scale[0], n.object_com_m[1] * scale[1]],
             theta_s_rad: m.theta_s_rad,
+            object_mass_kg: n.object_mass_kg * m.object_mass_ratio,
             tool_grasp_m: [n.tool_grasp_m[0] - d, n.tool_grasp_m[1]],
             tool_com_m: [n.tool_com_m[0] - d, n.tool_com_m[1]],
             ..n.clone()

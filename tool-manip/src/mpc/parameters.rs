@@ -25,6 +25,9 @@ pub struct MpcMeasurement {
     /// d̂: where B touches the tip face, along x_T from the contact point c (m; 0 = at c,
     /// as the paper assumes). Moves S and T relative to B in the knot rows and the command.
     pub contact_offset_m: f64,
+    /// m̂_O / m_O: the object's mass relative to the scenario's (1 = as modelled), an
+    /// estimated persistent disturbance for offset-free tracking.
+    pub object_mass_ratio: f64,
 }
 
 impl MpcMeasurement {
@@ -38,6 +41,14 @@ impl MpcMeasurement {
     pub fn with_contact_offset(self, contact_offset_m: f64) -> Self {
         Self {
             contact_offset_m,
+            ..self
+        }
+    }
+
+    /// The same measurement with the object `ratio` times the modelled mass.
+    pub fn with_object_mass_ratio(self, ratio: f64) -> Self {
+        Self {
+            object_mass_ratio: ratio,
             ..self
         }
     }
@@ -60,6 +71,7 @@ impl MpcMeasurement {
             size_m,
             pivot_m,
             contact_offset_m: 0.0,
+            object_mass_ratio: 1.0,
         }
     }
 
@@ -78,7 +90,11 @@ impl MpcMeasurement {
             return Some(name);
         }
         let size_ok = self.size_m.iter().all(|v| v.is_finite() && *v > 0.0);
-        (!size_ok).then_some("size_m")
+        if !size_ok {
+            return Some("size_m");
+        }
+        let ratio = self.object_mass_ratio;
+        (!(ratio.is_finite() && ratio > 0.0)).then_some("object_mass_ratio")
     }
 }
 

@@ -96,6 +96,8 @@ pub struct StepReport {
     pub solver_iterations: u32,
     /// Clarabel met only its reduced tolerances on this step (accepted, but worth counting).
     pub solver_reduced_accuracy: bool,
+    /// Penetrations could not be resolved within the Δq bound and were held this step.
+    pub penetration_held: bool,
 }
 
 /// The quasi-static plant of MODEL.md §3: gripper (stiffness-controlled, massless), tool and
@@ -378,6 +380,7 @@ impl Plant {
             step_limited,
             solver_iterations: solution.iterations,
             solver_reduced_accuracy: solution.reduced_accuracy,
+            penetration_held: solution.penetration_held,
         }
     }
 }

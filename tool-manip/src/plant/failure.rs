@@ -178,6 +178,7 @@ mod tests {
             step_limited: false,
             solver_iterations: 0,
             solver_reduced_accuracy: false,
+            penetration_held: false,
         }
     }
 

@@ -67,6 +67,10 @@ pub(crate) struct StepSolution {
     pub iterations: u32,
     /// Clarabel stopped at its reduced tolerances (`AlmostSolved`).
     pub reduced_accuracy: bool,
+    /// The program was infeasible with the penetrations resolved in one step (bodies
+    /// wedged beyond the Δq bound) and was solved with them held instead (gaps clamped at
+    /// 0: Δq = 0 is then feasible, so this retry always has a solution).
+    pub penetration_held: bool,
 }
 
 /// Reusable buffers of the program (row-major dense A, b); one per plant.
@@ -86,7 +90,13 @@ impl StepProgram {
     ) -> Result<StepSolution, PlantError> {
         self.assemble_rows(terms, contacts);
         self.check_finite(terms, time_s)?;
-        let solver = self.run_clarabel(terms, contacts.len(), time_s)?;
+        let mut solver = self.run_clarabel(terms, contacts.len(), time_s)?;
+        let wedged = solver.solution.status == SolverStatus::PrimalInfeasible
+            && contacts.iter().any(|c| c.gap_m < 0.0);
+        if wedged {
+            self.hold_penetrations(contacts.len());
+            solver = self.run_clarabel(terms, contacts.len(), time_s)?;
+        }
         let solution = &solver.solution;
         let reduced_accuracy = match solution.status {
             SolverStatus::Solved => false,
@@ -102,7 +112,15 @@ impl StepProgram {
         let mut step = extract(terms, contacts, &solution.x, &solution.z, time_s)?;
         step.iterations = solution.iterations;
         step.reduced_accuracy = reduced_accuracy;
+        step.penetration_held = wedged;
         Ok(step)
+    }
+
+    /// Clamps the contact rows' gaps at 0: no penetration deepens, none must be resolved.
+    fn hold_penetrations(&mut self, n_contacts: usize) {
+        for b in &mut self.rhs[..2 * n_contacts] {
+            *b = b.max(0.0);
+        }
     }
 
     /// Huge-but-finite inputs can overflow in the products of the assembly; Clarabel must never
@@ -224,6 +242,7 @@ fn extract(
         grasp_wrench,
         iterations: 0,
         reduced_accuracy: false,
+        penetration_held: false,
     })
 }
 
@@ -317,6 +336,57 @@ mod tests {
         // Tangent of n = +y is +x; the floor pushes back against the +x push.
         assert!((f_t + 1.0).abs() < 1e-6, "f_t = {f_t}");
         assert!(sol.dq.iter().all(|d| d.abs() < 1e-9), "{:?}", sol.dq);
+    }
+
+    /// A corner on a corner (seen in a trial: B at the tool's tip corner) gives two contacts
+    /// of the same bodies with opposite normals. Each sub-micron penetration alone is
+    /// resolvable, both together are not (φ₁ + JΔq ≥ 0 and φ₂ − JΔq ≥ 0 need φ₁ + φ₂ ≥ 0):
+    /// the step holds them instead of failing, and says so.
+    #[test]
+    fn wedged_contacts_are_held_not_a_failure() {
+        let mut hessian = [[0.0; NQ]; NQ];
+        for (k, row) in hessian.iter_mut().enumerate() {
+            row[k] = 100.0;
+        }
+        let mut force = [0.0; NQ];
+        force[7] = -9.81;
+        let contact = |sign: f64, gap_m: f64| {
+            let mut jn = [0.0; NQ];
+            jn[7] = sign;
+            let mut jt = [0.0; NQ];
+            jt[6] = sign;
+            Contact {
+                pair: ContactPair::FloorObject { vertex: 0 },
+                mu: 0.5,
+                gap_m,
+                point_world_m: [0.0, 0.0],
+                normal: [0.0, sign],
+                jn,
+                jt,
+            }
+        };
+        let terms = StepTerms {
+            hessian,
+            force,
+            grasp_jacobian: [[0.0; NQ]; 3],
+            grasp_limit: [15.0, 15.0, 0.09],
+            max_step: [0.01, 0.01, 0.2],
+        };
+        let mut program = StepProgram::default();
+        let free = program
+            .solve(&terms, &[contact(1.0, -4e-7), contact(-1.0, 1e-6)], 0.0)
+            .unwrap();
+        assert!(!free.penetration_held);
+        assert!(free.dq[7] >= 4e-7 - 1e-12, "{:?}", free.dq);
+        let wedged = program
+            .solve(&terms, &[contact(1.0, -4e-7), contact(-1.0, -1e-7)], 0.0)
+            .unwrap();
+        assert!(wedged.penetration_held);
+        assert!(
+            wedged.dq[7].abs() < 1e-9,
+            "neither deepens: {:?}",
+            wedged.dq
+        );
     }
 
     #[test]

@@ -14,13 +14,14 @@ use crate::mechanics::{NV, TH_G, TH_T};
 use crate::mpc::{
     CommandGeometry, MpcController, MpcError, MpcMeasurement, MpcOptions, MpcStatus, ObjectEstimate,
 };
-use crate::plant::GripperCommand;
+use crate::plant::{GripperCommand, PlantConfig};
 use crate::scenario::Scenario;
 
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::open_loop::OpenLoopController;
 use super::runner::ESTIMATOR_PERIOD_S;
 use super::slip_trigger::SlipTrigger;
+use super::weight_estimate::{WeightEstimator, WeightSample};
 use crate::planner::Reference;
 use crate::sensors::{EncoderSample, TactileSample};
 
@@ -171,6 +172,10 @@ pub struct ClosedLoopOptions {
     /// Table II's seeds 0-9 it changed no outcome and lowered the band coverage
     /// (docs/table2.md).
     pub contact_offset: bool,
+    /// Offset-free action on the object's weight: the controller estimates m̂_O / m_O from
+    /// the stiffness force that holds the lifted box ([`WeightEstimator`]) and the MPC plans
+    /// with that mass. Off by default (the paper's model masses).
+    pub weight_estimate: bool,
 }
 
 /// The largest [`ClosedLoopOptions::command_delay_steps`]: half a second at the 20 Hz plant.
@@ -189,6 +194,7 @@ impl Default for ClosedLoopOptions {
             slip_trigger: None,
             command_delay_steps: 0,
             contact_offset: false,
+            weight_estimate: false,
         }
     }
 }
@@ -272,6 +278,9 @@ impl ClosedLoopOptions {
         }
         if self.contact_offset {
             parts.push("B's place on the tip face estimated after a contact event".to_owned());
+        }
+        if self.weight_estimate {
+            parts.push("the object's mass estimated from the holding force".to_owned());
         }
         if self.command_delay_steps > 0 {
             parts.push(format!(
@@ -362,6 +371,15 @@ pub struct ClosedLoopController {
     contact_offset: bool,
     /// Half the tip face's width: |d̂| beyond it would put B off the face.
     tip_half_width_m: f64,
+    /// [`ClosedLoopOptions::weight_estimate`]'s estimator.
+    weight: Option<WeightEstimator>,
+    /// The object mass the MPC models (kg), for the oracle's true ratio.
+    nominal_object_mass_kg: f64,
+    /// The command returned at the last call: the one the current encoder reading settled
+    /// under (the plant is quasi-static).
+    in_effect: Option<GripperCommand>,
+    /// The plan, for the weight estimate's stuck-box test.
+    reference: Reference,
     /// Recent finite GelSlim readings (capture times and values): the MPC gets
     /// their median, so a spike or a NaN sample never reaches it.
     tactile: VecDeque<(f64, f64)>,
@@ -442,12 +460,18 @@ impl ClosedLoopController {
             replan_pending: false,
             slow_left: 0,
             history_s,
-            start: OpenLoopController::new(scenario, reference, start_gripper_pose),
+            start: OpenLoopController::new(scenario, reference.clone(), start_gripper_pose),
+            reference,
             period_s,
             next_solve_s: period_s,
             tool_gamma_rad: scenario.tool.gamma_rad,
             contact_offset: options.contact_offset,
             tip_half_width_m: 0.5 * scenario.tool.tip_width_m,
+            weight: options
+                .weight_estimate
+                .then(|| WeightEstimator::new(scenario, &PlantConfig::default())),
+            nominal_object_mass_kg: scenario.object.mass_kg,
+            in_effect: None,
             tactile: VecDeque::new(),
             held: None,
             delayed: VecDeque::new(),
@@ -663,7 +687,9 @@ impl ClosedLoopController {
                 t.size_m,
                 t.pivot_m,
             );
-            return Some(self.with_offset(m, t.contact_offset_m));
+            let ratio = t.object_mass_kg / self.nominal_object_mass_kg;
+            let m = self.with_offset(m, t.contact_offset_m);
+            return Some(self.with_mass_ratio(m, ratio));
         }
         let estimate = sensed.estimate?;
         let encoder = sensed.encoder?;
@@ -678,7 +704,49 @@ impl ClosedLoopController {
         let offset = estimate
             .contact_event_s
             .map_or(0.0, |_| estimate.contact_offset_m);
-        Some(self.with_offset(m, offset))
+        let ratio = self
+            .weight
+            .as_ref()
+            .map_or(1.0, WeightEstimator::mass_ratio);
+        Some(self.with_mass_ratio(self.with_offset(m, offset), ratio))
+    }
+
+    /// `m` with the object `ratio` times the modelled mass, if the options estimate it.
+    fn with_mass_ratio(&self, m: MpcMeasurement, ratio: f64) -> MpcMeasurement {
+        if self.weight.is_none() || !ratio.is_finite() || ratio <= 0.0 {
+            return m;
+        }
+        m.with_object_mass_ratio(ratio)
+    }
+
+    /// The robot's stiffness gains for the weight estimate (the default plant's until set).
+    pub fn with_robot(mut self, plant: &PlantConfig, scenario: &Scenario) -> Self {
+        if self.weight.is_some() {
+            self.weight = Some(WeightEstimator::new(scenario, plant));
+        }
+        self
+    }
+
+    /// Adds the encoder reading settled under the last command to the weight estimate.
+    fn record_weight(&mut self, sensed: &Sensed<'_>) {
+        let (Some(w), Some(command), Some(estimate), Some(encoder)) = (
+            self.weight.as_mut(),
+            self.in_effect,
+            sensed.estimate,
+            sensed.encoder,
+        ) else {
+            return;
+        };
+        let theta_s_rad = self.tactile.back().map_or(f64::NAN, |&(_, x)| x);
+        w.add(&WeightSample {
+            command,
+            gripper_pose: encoder.pose,
+            theta_s_rad,
+            theta_o_rad: estimate.theta_o_rad,
+            size_m: estimate.size_m,
+            pivot_m: estimate.pivot_m,
+            theta_o_ref_rad: self.reference.theta_o_rad(encoder.time_s),
+        });
     }
 
     /// `m` with B at `offset_m` on the tip face, kept on the face, if the options use it.
@@ -739,6 +807,7 @@ impl Controller for ClosedLoopController {
         }
         self.record_tactile(sensed.tactile);
         self.record_encoder(sensed.encoder);
+        self.record_weight(sensed);
         let moved = self.oracle_enabled && self.oracle_moved(sensed);
         let triggered = self.check_trigger(time_s);
         if self.due(time_s) || moved || triggered {
@@ -779,15 +848,21 @@ impl Controller for ClosedLoopController {
             }
         }
         let command = self.held.unwrap_or_else(|| self.start.command(time_s));
-        match self.gate {
+        let command = match self.gate {
             Some(g) if self.gating && g.press_m > 0.0 && self.held.is_some() => {
                 self.pressed(command, g.press_m)
             }
             _ => command,
-        }
+        };
+        self.in_effect = Some(command);
+        command
     }
 
     fn last_solve(&mut self) -> Option<SolveRecord> {
         self.last.take()
+    }
+
+    fn object_mass_ratio(&self) -> Option<f64> {
+        self.weight.as_ref().map(WeightEstimator::mass_ratio)
     }
 }

@@ -28,6 +28,8 @@ pub struct Truth {
     pub theta_s_rad: f64,
     /// Where B touches the tip face, along x_T from the tip centre c (m).
     pub contact_offset_m: f64,
+    /// The plant's object mass (kg).
+    pub object_mass_kg: f64,
 }
 
 /// One controller solve, for the trial's rows.
@@ -51,6 +53,11 @@ pub trait Controller {
     }
     /// The solve made by the last `command` call, if it made one.
     fn last_solve(&mut self) -> Option<SolveRecord> {
+        None
+    }
+    /// The object's mass relative to the model's that the controller plans with, if it
+    /// estimates it (offset-free action).
+    fn object_mass_ratio(&self) -> Option<f64> {
         None
     }
 }

@@ -223,9 +223,13 @@ pub struct TrialSummary {
     /// When the estimator first declared a contact event (from then on it estimates B's place
     /// on the tip face, and θ̂_O's σ includes its doubt), if it did.
     pub estimator_contact_event_s: Option<f64>,
+    /// m̂_O / m_O at the end, if the controller estimates the object's mass.
+    pub controller_object_mass_ratio: Option<f64>,
     pub estimator_updates: usize,
     pub plant_steps: usize,
     pub plant_solver_reduced_accuracy_steps: usize,
+    /// Steps whose penetrations the plant held instead of resolving (wedged bodies).
+    pub plant_penetration_held_steps: usize,
     pub simulated_s: f64,
     /// The plant's (possibly randomised) parameters.
     pub plant: PlantParameters,
@@ -427,6 +431,7 @@ pub fn run_trial<'a>(
     let goal = nominal.task.goal_theta_o_rad;
     let mut rows = Vec::with_capacity(steps);
     let mut reduced = 0;
+    let mut held = 0;
     let mut last_report = None;
     let mut failed = false;
     for k in 0..steps {
@@ -462,6 +467,7 @@ pub fn run_trial<'a>(
             .step(&command, &external)
             .map_err(|source| TrialError::Plant { time_s: t, source })?;
         reduced += report.solver_reduced_accuracy as usize;
+        held += report.penetration_held as usize;
         let t_end = report.time_s;
         let failure = monitor.observe(&report, reference.theta_o_rad(t_end), goal);
         failed |= failure.is_some();
@@ -485,6 +491,8 @@ pub fn run_trial<'a>(
     }
     let last = last_report.ok_or_else(|| setup("the trial has no steps"))?;
     let mut summary = summarise(&last, &monitor, &perception, goal, rows.len(), reduced);
+    summary.controller_object_mass_ratio = controller.object_mass_ratio();
+    summary.plant_penetration_held_steps = held;
     summary.plant = PlantParameters {
         floor_mu: c.plant_scenario.floor.mu,
         tool_mu: c.plant_scenario.tool.mu,
@@ -600,6 +608,7 @@ fn truth(state: &PlantState, pivot_m: [f64; 2], plant_scenario: &Scenario) -> Tr
     let [_, _, theta_t] = state.tool();
     Truth {
         contact_offset_m: b_tip_offset_m(&state.q, plant_scenario),
+        object_mass_kg: plant_scenario.object.mass_kg,
         theta_o_rad: state.object()[2],
         pivot_m,
         size_m: [
@@ -700,9 +709,11 @@ fn summarise(
             .filter(|e| e.contact_event_s.is_some())
             .filter(|_| perception.estimator.config().estimate_contact_offset)
             .map(|e| e.contact_offset_m),
+        controller_object_mass_ratio: None,
         estimator_updates: errors.len(),
         plant_steps: steps,
         plant_solver_reduced_accuracy_steps: reduced,
+        plant_penetration_held_steps: 0,
         simulated_s: last.time_s,
         plant: PlantParameters {
             floor_mu: f64::NAN,

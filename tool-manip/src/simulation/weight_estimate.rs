@@ -14,6 +14,13 @@
 //! median of those ratios to the nominal mass. A sample counts only while the box is lifted
 //! (its far corner off the floor) and its COM is well ahead of A (ℓ_O not near 0, which would
 //! amplify every error), and the median ignores the few samples a knock or push corrupts.
+//!
+//! A box too heavy for the model's lifting force never lifts, so it gives no such sample.
+//! On the floor the balance only bounds the mass from below (the floor carries the rest), so
+//! while the box stays flat, the plan wants it [`STUCK_LAG_RAD`] higher and the gripper
+//! already holds what the current ratio says lifts it, the ratio grows by
+//! [`FLAT_GROWTH`] per sample: an integrator that stops once the box lifts and the lifted
+//! samples take over.
 
 use crate::command::GripperCommand;
 use crate::planar::{add, cross, rotate, sub};
@@ -21,13 +28,19 @@ use crate::plant::PlantConfig;
 use crate::scenario::Scenario;
 
 /// A sample counts from this θ̂_O on (the far corner is off the floor).
-pub const MIN_LIFT_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
+pub const MIN_LIFT_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// ... and while the COM's lever about A is at least this fraction of |c|.
 pub const MIN_LEVER_FRACTION: f64 = 0.3;
 /// Samples before the ratio leaves 1.
 pub const MIN_SAMPLES: usize = 10;
 /// The ratio is kept within [1 / MAX_RATIO, MAX_RATIO].
 pub const MAX_RATIO: f64 = 2.0;
+/// A flat box this far below the plan is stuck (a 1° lag: three seconds of P0's lift).
+pub const STUCK_LAG_RAD: f64 = 1.0 * std::f64::consts::PI / 180.0;
+/// ... when its lower bound is at least this fraction of the current ratio.
+pub const STUCK_FRACTION: f64 = 0.9;
+/// Growth of the ratio per stuck sample (20 Hz: about 10 % per 2 Hz re-plan).
+pub const FLAT_GROWTH: f64 = 1.005;
 
 /// What one sample needs: the command in effect, the encoders, θ_S, the estimated object.
 #[derive(Clone, Copy, Debug)]
@@ -39,6 +52,8 @@ pub struct WeightSample {
     pub theta_o_rad: f64,
     pub size_m: [f64; 2],
     pub pivot_m: [f64; 2],
+    /// The plan's θ_O at the sample.
+    pub theta_o_ref_rad: f64,
 }
 
 /// The median ratio m̂_O / m_O over the usable samples.
@@ -54,6 +69,8 @@ pub struct WeightEstimator {
     grasp_to_com_m: [f64; 2],
     tool_gamma_rad: f64,
     ratios: Vec<f64>,
+    /// The stuck-box integrator's ratio, used until the lifted samples are enough.
+    floor_ratio: f64,
 }
 
 impl WeightEstimator {
@@ -71,13 +88,23 @@ impl WeightEstimator {
             grasp_to_com_m: sub(p.tool_com_m, p.tool_grasp_m),
             tool_gamma_rad: p.tool_gamma_rad,
             ratios: Vec::new(),
+            floor_ratio: 1.0,
         }
     }
 
     /// Adds the sample if it is usable (finite, lifted, lever long enough).
     pub fn add(&mut self, s: &WeightSample) {
-        if let Some(ratio) = self.sample_ratio(s) {
+        let Some(ratio) = self.sample_ratio(s) else {
+            return;
+        };
+        if s.theta_o_rad >= MIN_LIFT_RAD {
             self.ratios.push(ratio);
+            return;
+        }
+        let stuck = s.theta_o_ref_rad - s.theta_o_rad > STUCK_LAG_RAD
+            && ratio >= STUCK_FRACTION * self.floor_ratio;
+        if stuck {
+            self.floor_ratio = (self.floor_ratio * FLAT_GROWTH).min(MAX_RATIO);
         }
     }
 
@@ -86,21 +113,20 @@ impl WeightEstimator {
         self.ratios.len()
     }
 
-    /// m̂_O / m_O: 1 before [`MIN_SAMPLES`] usable samples, then their median, within
-    /// [1 / [`MAX_RATIO`], [`MAX_RATIO`]].
+    /// m̂_O / m_O: the stuck-box integrator's (1 unless the box was stuck) before
+    /// [`MIN_SAMPLES`] lifted samples, then their median, within [1 / [`MAX_RATIO`],
+    /// [`MAX_RATIO`]].
     pub fn mass_ratio(&self) -> f64 {
         if self.ratios.len() < MIN_SAMPLES {
-            return 1.0;
+            return self.floor_ratio;
         }
         let mut v = self.ratios.clone();
         v.sort_by(f64::total_cmp);
         v[v.len() / 2].clamp(1.0 / MAX_RATIO, MAX_RATIO)
     }
 
+    /// The sample's moment balance as a ratio (a lower bound while the box is flat).
     fn sample_ratio(&self, s: &WeightSample) -> Option<f64> {
-        if s.theta_o_rad < MIN_LIFT_RAD {
-            return None;
-        }
         let scale = [
             s.size_m[0] / self.nominal_size_m[0],
             s.size_m[1] / self.nominal_size_m[1],
@@ -164,6 +190,7 @@ mod tests {
             theta_o_rad: z[TH_O],
             size_m: size,
             pivot_m: s.object.pivot_m,
+            theta_o_ref_rad: z[TH_O],
         }
     }
 
@@ -187,7 +214,7 @@ mod tests {
     #[test]
     fn flat_or_balanced_boxes_and_bad_readings_are_not_used() {
         let mut w = WeightEstimator::new(&Scenario::p0(), &PlantConfig::default());
-        w.add(&sample(1.2, 0.5f64.to_radians()));
+        w.add(&sample(1.2, 0.3f64.to_radians()));
         // P0's COM is above A at 33.7°: 25° leaves too short a lever.
         w.add(&sample(1.2, 25f64.to_radians()));
         let mut nan = sample(1.2, 10f64.to_radians());
@@ -200,5 +227,41 @@ mod tests {
             w.add(&wild);
         }
         assert_eq!(w.mass_ratio(), MAX_RATIO);
+    }
+
+    #[test]
+    fn a_box_that_stays_flat_below_the_plan_grows_the_ratio_until_it_lifts() {
+        let flat = |factor: f64, lag_deg: f64| {
+            let mut s = sample(factor, 0.2f64.to_radians());
+            s.theta_o_ref_rad = s.theta_o_rad + lag_deg.to_radians();
+            s
+        };
+        let mut w = WeightEstimator::new(&Scenario::p0(), &PlantConfig::default());
+        // On plan, or holding well below the model's lifting moment: no growth.
+        for _ in 0..50 {
+            w.add(&flat(1.0, 0.5));
+            w.add(&flat(0.5, 3.0));
+        }
+        assert_eq!(w.mass_ratio(), 1.0);
+        // Holding what lifts the model's box, still flat and 3° behind: it grows.
+        for _ in 0..20 {
+            w.add(&flat(1.0, 3.0));
+        }
+        assert!((w.mass_ratio() - FLAT_GROWTH.powi(20)).abs() < 1e-12);
+        assert_eq!(w.samples(), 0, "flat samples only bound the mass");
+        for _ in 0..10_000 {
+            w.add(&flat(1.0, 3.0));
+        }
+        // It grows only while the gripper holds what the ratio says lifts the box.
+        let r = w.mass_ratio();
+        assert!(
+            r > 1.0 / STUCK_FRACTION && r <= FLAT_GROWTH / STUCK_FRACTION,
+            "{r}"
+        );
+        // Once lifted, the measured ratio replaces the integrator's.
+        for k in 0..MIN_SAMPLES {
+            w.add(&sample(1.3, (3.0 + k as f64).to_radians()));
+        }
+        assert!((w.mass_ratio() - 1.3).abs() < 1e-9);
     }
 }
