@@ -79,6 +79,11 @@ unsafe fn context<'a, P: ?Sized>(ud: UserDataPtr) -> &'a mut Context<'a, 'a, P> 
 /// Non-finite callback output becomes an evaluation error: NaN entries in
 /// the KKT matrix crash MUMPS's analysis (dmumps_mtransw) in 3.11.
 fn finite(what: &'static str, values: &[f64]) -> Result<(), EvalError> {
+    // An or-reduction vectorises; a search for the first bad entry does not
+    // (it was 1.4 % of a warm MPC step on the Jacobian values alone).
+    if !values.iter().fold(false, |bad, v| bad | !v.is_finite()) {
+        return Ok(());
+    }
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(k) => Err(EvalError(format!(

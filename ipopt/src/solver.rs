@@ -271,7 +271,7 @@ impl Solver {
         let fresh_reason = match (&self.previous, control.fresh_structure) {
             (_, true) => Some(FreshReason::Requested),
             (None, false) => Some(FreshReason::NoPrevious),
-            (Some(previous), false) => structure.differs_from(previous),
+            (Some(previous), false) => structure.differs_from(&data, previous),
         };
         self.set_internal("hessian_approximation", hessian);
         let warm = if control.warm_start.is_some() {
@@ -284,7 +284,7 @@ impl Solver {
         outcome.stats.overridden_options = overridden;
         self.previous = match (&panic, outcome.status.algorithm_ran(), &fresh_reason) {
             (Some(_), _, _) | (None, false, _) => None,
-            (None, true, Some(_)) => Some(structure).filter(Structure::reusable),
+            (None, true, Some(_)) => Some(structure.keep(data)).filter(Structure::reusable),
             (None, true, None) => self.previous.take(),
         };
         outcome.stats.fresh_reason = fresh_reason;

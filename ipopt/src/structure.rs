@@ -89,12 +89,15 @@ enum ScalingKey {
 }
 
 /// Everything that must match for a re-optimisation to solve the new problem.
+/// The sparsity patterns are compared with the problem's own (`ProblemData`)
+/// and copied only when a fresh structure is kept ([`Structure::keep`]): a
+/// re-solve, the common case, copies no pattern.
 #[derive(Clone, Debug)]
 pub(crate) struct Structure {
     n: usize,
     m: usize,
-    jac: Sparsity,
-    hess: Option<Sparsity>,
+    /// `None` until kept; a structure being checked has no patterns of its own.
+    patterns: Option<(Sparsity, Option<Sparsity>)>,
     variables: Vec<BoundKind>,
     rows: Vec<BoundKind>,
     scaling: ScalingKey,
@@ -155,13 +158,18 @@ impl Structure {
         Self {
             n: data.n,
             m: data.m,
-            jac: data.jac.clone(),
-            hess: data.hess.clone(),
+            patterns: None,
             variables,
             rows,
             scaling,
             options,
         }
+    }
+
+    /// This structure with `data`'s patterns, to compare later solves with.
+    pub(crate) fn keep(mut self, data: ProblemData) -> Self {
+        self.patterns = Some((data.jac, data.hess));
+        self
     }
 
     /// False when Ipopt solved it without building an algorithm (every
@@ -178,16 +186,23 @@ impl Structure {
         })
     }
 
-    /// `None` if a re-optimisation of `previous` solves `self`, otherwise the
-    /// first difference found.
-    pub(crate) fn differs_from(&self, previous: &Structure) -> Option<FreshReason> {
+    /// `None` if a re-optimisation of `previous` (a kept structure) solves
+    /// `self`, the structure of `data`, otherwise the first difference found.
+    pub(crate) fn differs_from(
+        &self,
+        data: &ProblemData,
+        previous: &Structure,
+    ) -> Option<FreshReason> {
         if (self.n, self.m) != (previous.n, previous.m) {
             return Some(FreshReason::Dimensions);
         }
-        if self.jac != previous.jac {
+        let Some((jac, hess)) = &previous.patterns else {
+            return Some(FreshReason::NoPrevious);
+        };
+        if data.jac != *jac {
             return Some(FreshReason::JacobianPattern);
         }
-        if self.hess != previous.hess {
+        if data.hess != *hess {
             return Some(FreshReason::HessianPattern);
         }
         if let Some(name) = first_option_change(&self.options, &previous.options) {

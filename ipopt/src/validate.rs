@@ -138,6 +138,10 @@ fn check_bounds(
 }
 
 pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), ProblemError> {
+    // The or-reduction vectorises; the search runs only to report a bad entry.
+    if !values.iter().fold(false, |bad, v| bad | !v.is_finite()) {
+        return Ok(());
+    }
     match values.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(ProblemError::NotFinite {
             what,

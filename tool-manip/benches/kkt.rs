@@ -25,6 +25,25 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
+/// CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID): unlike wall time it does
+/// not grow while another process holds the core, so it separates code changes from load.
+fn thread_cpu_ms() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut t = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: glibc's clock_gettime on 64-bit Linux, writing one timespec we own.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    t.sec as f64 * 1e3 + t.nsec as f64 * 1e-6
+}
+
 fn quantile(v: &[f64], q: f64) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -96,6 +115,8 @@ struct Cold {
 #[derive(Default)]
 struct Warm {
     step_ms: Vec<f64>,
+    /// The thread's CPU time over `MpcController::step` (all of it, not only the solve).
+    step_cpu_ms: Vec<f64>,
     iterations: Vec<f64>,
     factor_ms: Vec<f64>,
     fallbacks: usize,
@@ -160,7 +181,9 @@ fn warm(s: &Scenario, p: &Plan, name: &str, steps: usize, into: &mut Warm) {
             ],
             [rng.gaussian(5e-4), s.object.pivot_m[1]],
         );
+        let cpu0 = thread_cpu_ms();
         let step = mpc.step(k as f64 * 0.5, measured);
+        let cpu = thread_cpu_ms() - cpu0;
         if let Some(knot) = step.knot {
             z = knot;
         }
@@ -168,6 +191,7 @@ fn warm(s: &Scenario, p: &Plan, name: &str, steps: usize, into: &mut Warm) {
             continue;
         }
         into.step_ms.push(step.solve_time_s * 1e3);
+        into.step_cpu_ms.push(cpu);
         into.iterations.push(step.iterations as f64);
         if let Some(st) = &step.stats {
             into.factor_ms.push(kkt_times(st).1);
@@ -280,6 +304,11 @@ fn main() {
             median(&rest),
             median(&w.factorizations_per_step),
             median(&w.solves_per_step),
+        );
+        println!(
+            "         step thread CPU time (whole MpcController::step) p50 {:.3} ms, mean {:.3} ms",
+            quantile(&w.step_cpu_ms, 0.5),
+            w.step_cpu_ms.iter().sum::<f64>() / w.step_cpu_ms.len().max(1) as f64,
         );
     }
     let cold_p50 = |k: usize| quantile(&colds[k].solve_ms, 0.5);
