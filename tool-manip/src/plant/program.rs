@@ -297,15 +297,27 @@ mod tests {
     use super::*;
     use crate::plant::contact::ContactPair;
 
+    /// A stiff (100 per unit on every coordinate) step with generalised forces `force` and a
+    /// slack grasp.
+    fn terms(force: [f64; NQ]) -> StepTerms {
+        let mut hessian = [[0.0; NQ]; NQ];
+        for (k, row) in hessian.iter_mut().enumerate() {
+            row[k] = 100.0;
+        }
+        StepTerms {
+            hessian,
+            force,
+            grasp_jacobian: [[0.0; NQ]; 3],
+            grasp_limit: [15.0, 15.0, 0.09],
+            max_step: [0.01, 0.01, 0.2],
+        }
+    }
+
     /// A body on a μ = 0.5 floor, pushed sideways below the friction limit: it stays, the
     /// normal multiplier is the weight in N and the tangential one balances the push. This pins
     /// the units of the multipliers (N, no 1/h).
     #[test]
     fn multipliers_are_forces_in_newton() {
-        let mut hessian = [[0.0; NQ]; NQ];
-        for (k, row) in hessian.iter_mut().enumerate() {
-            row[k] = 100.0;
-        }
         let mut force = [0.0; NQ];
         force[6] = 1.0; // push +x on the object's x (N)
         force[7] = -9.81; // weight (N)
@@ -322,15 +334,8 @@ mod tests {
             jn,
             jt,
         };
-        let terms = StepTerms {
-            hessian,
-            force,
-            grasp_jacobian: [[0.0; NQ]; 3],
-            grasp_limit: [15.0, 15.0, 0.09],
-            max_step: [0.01, 0.01, 0.2],
-        };
         let mut program = StepProgram::default();
-        let sol = program.solve(&terms, &[contact], 0.0).unwrap();
+        let sol = program.solve(&terms(force), &[contact], 0.0).unwrap();
         let (f_n, f_t) = sol.contact_forces[0];
         assert!((f_n - 9.81).abs() < 1e-6, "f_n = {f_n}");
         // Tangent of n = +y is +x; the floor pushes back against the +x push.
@@ -344,10 +349,6 @@ mod tests {
     /// the step holds them instead of failing, and says so.
     #[test]
     fn wedged_contacts_are_held_not_a_failure() {
-        let mut hessian = [[0.0; NQ]; NQ];
-        for (k, row) in hessian.iter_mut().enumerate() {
-            row[k] = 100.0;
-        }
         let mut force = [0.0; NQ];
         force[7] = -9.81;
         let contact = |sign: f64, gap_m: f64| {
@@ -365,13 +366,7 @@ mod tests {
                 jt,
             }
         };
-        let terms = StepTerms {
-            hessian,
-            force,
-            grasp_jacobian: [[0.0; NQ]; 3],
-            grasp_limit: [15.0, 15.0, 0.09],
-            max_step: [0.01, 0.01, 0.2],
-        };
+        let terms = terms(force);
         let mut program = StepProgram::default();
         let free = program
             .solve(&terms, &[contact(1.0, -4e-7), contact(-1.0, 1e-6)], 0.0)
