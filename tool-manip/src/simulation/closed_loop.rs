@@ -169,12 +169,13 @@ pub struct ClosedLoopOptions {
     /// ([`crate::estimator::EstimatorConfig::estimate_contact_offset`]) and the MPC plans
     /// with it (knot rows and command; sets [`MpcOptions::contact_offset`]). Off (the
     /// default, and `recommended()`): B stays at the contact point c, as in the paper; on
-    /// Table II's seeds 0-9 it changed no outcome and lowered the band coverage
+    /// Table II's seeds 0-9 it won no trial, lost one and lowered the band coverage
     /// (docs/table2.md).
     pub contact_offset: bool,
     /// Offset-free action on the object's weight: the controller estimates m̂_O / m_O from
     /// the stiffness force that holds the lifted box ([`WeightEstimator`]) and the MPC plans
-    /// with that mass. Off by default (the paper's model masses).
+    /// with that mass. Off by default (the paper's model masses): on Table II's seeds 0-9 it
+    /// changed no outcome and lowered the coverage after the 40 s knock (docs/table2.md).
     pub weight_estimate: bool,
 }
 
