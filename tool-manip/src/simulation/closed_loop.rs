@@ -374,8 +374,6 @@ pub struct ClosedLoopController {
     tip_half_width_m: f64,
     /// [`ClosedLoopOptions::weight_estimate`]'s estimator.
     weight: Option<WeightEstimator>,
-    /// The object mass the MPC models (kg), for the oracle's true ratio.
-    nominal_object_mass_kg: f64,
     /// The command returned at the last call: the one the current encoder reading settled
     /// under (the plant is quasi-static).
     in_effect: Option<GripperCommand>,
@@ -471,7 +469,6 @@ impl ClosedLoopController {
             weight: options
                 .weight_estimate
                 .then(|| WeightEstimator::new(scenario, &PlantConfig::default())),
-            nominal_object_mass_kg: scenario.object.mass_kg,
             in_effect: None,
             tactile: VecDeque::new(),
             held: None,
@@ -688,7 +685,10 @@ impl ClosedLoopController {
                 t.size_m,
                 t.pivot_m,
             );
-            let ratio = t.object_mass_kg / self.nominal_object_mass_kg;
+            let ratio = self
+                .weight
+                .as_ref()
+                .map_or(1.0, |w| t.object_mass_kg / w.nominal_mass_kg());
             let m = self.with_offset(m, t.contact_offset_m);
             return Some(self.with_mass_ratio(m, ratio));
         }

@@ -108,6 +108,11 @@ impl WeightEstimator {
         }
     }
 
+    /// The model's object mass the ratio is relative to (kg).
+    pub fn nominal_mass_kg(&self) -> f64 {
+        self.nominal_mass_kg
+    }
+
     /// Usable samples so far.
     pub fn samples(&self) -> usize {
         self.ratios.len()
