@@ -172,6 +172,16 @@ fn check_ranges(s: &Scenario) -> Result<(), ScenarioError> {
         let reason = format!("must be < bounds.f_max_n = {f_max}, got {f_n_min}");
         return Err(ScenarioError::invalid("bounds.f_n_min_n", reason));
     }
+    let o = &s.object;
+    let [x, y] = o.com_m;
+    // The box's mass lies in [0, w] × [0, h], so its COM does too.
+    if !((0.0..=o.width_m).contains(&x) && (0.0..=o.height_m).contains(&y)) {
+        let reason = format!(
+            "must lie in the box [0, {}] × [0, {}] m (its mass is there), got [{x}, {y}]",
+            o.width_m, o.height_m
+        );
+        return Err(ScenarioError::invalid("object.com_m", reason));
+    }
     let goal = s.task.goal_theta_o_rad;
     if !(goal > 0.0 && goal <= FRAC_PI_2 + ANGLE_TOL_RAD) {
         let reason = format!(
@@ -244,6 +254,21 @@ mod tests {
                 assert!(s.validate().is_ok(), "{} {}", o.id, t.id);
             }
         }
+    }
+
+    #[test]
+    fn a_com_outside_the_box_is_refused() {
+        for com in [[0.5, 0.05], [0.05, -0.01], [-1e-3, 0.07], [0.05, 0.151]] {
+            assert_eq!(
+                failing_field(|s| s.object.com_m = com),
+                "object.com_m",
+                "{com:?}"
+            );
+        }
+        // On the boundary is still a box.
+        let mut s = Scenario::p0();
+        s.object.com_m = [s.object.width_m, 0.0];
+        assert!(validate(&s).is_ok());
     }
 
     #[test]
