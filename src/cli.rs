@@ -172,11 +172,8 @@ pub struct SimulateArgs {
     /// the controller keeps the nominal scenario.
     #[arg(long)]
     pub randomize: bool,
-    /// Override one key of the simulated plant's scenario only (after --randomize), e.g.
-    /// `--plant-set object.mass_kg=0.39`: a plant that differs from the model the
-    /// controllers plan with. Repeatable; the same keys and values as --set.
-    #[arg(long = "plant-set", value_name = "KEY=VALUE")]
-    pub plant_set: Vec<String>,
+    #[command(flatten)]
+    pub plant: PlantSetArgs,
     /// Probability that a GelSlim sample is missing.
     #[arg(long, value_name = "P", default_value_t = 0.0)]
     pub tactile_dropout: f64,
@@ -308,6 +305,16 @@ pub struct RobustArgs {
     pub weight_estimate: bool,
 }
 
+/// A simulated plant that differs from the controllers' model.
+#[derive(Debug, Args)]
+pub struct PlantSetArgs {
+    /// Override one key of the simulated plant's scenario only (after the randomisation),
+    /// e.g. `--plant-set object.mass_kg=0.45`: a plant that differs from the model the
+    /// controllers plan with. Repeatable; the same keys and values as --set.
+    #[arg(long = "plant-set", value_name = "KEY=VALUE")]
+    pub plant_set: Vec<String>,
+}
+
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
     #[command(subcommand)]
@@ -389,6 +396,8 @@ pub struct Table2Args {
     pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
+    #[command(flatten)]
+    pub plant: PlantSetArgs,
     #[command(flatten)]
     pub journal: JournalArgs,
     /// Directory for table2.json, table2.md and journal.jsonl (while running, the journal is

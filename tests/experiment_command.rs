@@ -173,3 +173,60 @@ fn table2_runs_a_chosen_row_with_the_paper_and_closed_loop_columns() {
     let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
     assert!(md.contains("| disturbance | paper | closed loop |"), "{md}");
 }
+
+/// `--plant-set` gives every trial a plant the model does not know: a box 1.5× the model's
+/// is never lifted by `closed-loop`, and is with `--weight-estimate`; the override is in the
+/// table and its journal header, and a bad one is refused before any trial runs.
+#[test]
+fn table2_plant_set_runs_a_plant_the_model_does_not_know() {
+    let scratch = Scratch::new("table2-plant-set");
+    let successes = |extra: &[&str], dir: &str| {
+        let mut args = vec![
+            "experiment",
+            "table2",
+            "--trials",
+            "1",
+            "--cells",
+            "nominal",
+            "--controllers",
+            "closed-loop",
+            "--plant-set",
+            "object.mass_kg=0.45",
+            "--out",
+            dir,
+        ];
+        args.extend_from_slice(extra);
+        let out = run_in(scratch.path(), &args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let dir = scratch.path().join(dir);
+        let text = std::fs::read_to_string(dir.join("table2.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(json["plant_set"][0], "object.mass_kg=0.45", "{json}");
+        let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
+        assert!(md.contains("object.mass_kg=0.45"), "{md}");
+        json["results"][0]["successes"].as_u64().unwrap()
+    };
+    assert_eq!(successes(&[], "model"), 0);
+    assert_eq!(successes(&["--weight-estimate"], "weighed"), 1);
+    for (bad, needle) in [
+        ("object.mass_kg=-1", "object.mass_kg"),
+        ("object.nonsense=1", "object.nonsense"),
+    ] {
+        let out = run_in(
+            scratch.path(),
+            &[
+                "experiment",
+                "table2",
+                "--trials",
+                "1",
+                "--plant-set",
+                bad,
+                "--out",
+                "bad",
+            ],
+        );
+        assert_eq!(out.status.code(), Some(2), "{bad}: {}", stderr(&out));
+        assert!(stderr(&out).contains("--plant-set"), "{}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{}", stderr(&out));
+    }
+}

@@ -70,17 +70,10 @@ fn trial_config(
         config.plant = r.config(&config.plant);
         config.plant_scenario = r.scenario;
     }
-    let plant_set = |e: &dyn std::fmt::Display| CliError::InvalidInput(format!("--plant-set: {e}"));
-    for spec in &args.plant_set {
-        config
-            .plant_scenario
-            .apply_override(spec)
-            .map_err(|e| plant_set(&e))?;
-    }
     config
         .plant_scenario
-        .validate()
-        .map_err(|e| plant_set(&e))?;
+        .apply_overrides(&args.plant.plant_set)
+        .map_err(|e| CliError::InvalidInput(format!("--plant-set: {e}")))?;
     for spec in &args.disturbances {
         let d =
             parse_disturbance(spec, scenario).map_err(|e| CliError::InvalidInput(e.to_string()))?;

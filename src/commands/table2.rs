@@ -99,6 +99,7 @@ fn config(args: &Table2Args) -> Result<Table2Config, CliError> {
         workers: args.workers.max(1),
         controllers,
         cells,
+        plant_set: args.plant.plant_set.clone(),
     })
 }
 

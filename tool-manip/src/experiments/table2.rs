@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
+use std::sync::Arc;
 
 use ipopt::StopToken;
 use serde::{Deserialize, Serialize};
@@ -114,6 +115,9 @@ pub struct Table2 {
     pub controllers: Vec<String>,
     /// Each column's closed-loop options (`null` for the open loop).
     pub closed_loop_options: Vec<Option<String>>,
+    /// `KEY=VALUE` overrides of every trial's plant (not the model), if any.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub plant_set: Vec<String>,
     pub results: Vec<CellResult>,
 }
 
@@ -128,6 +132,9 @@ pub struct Table2Header {
     pub closed_loop_options: Vec<Option<String>>,
     /// Indices into [`cells`] of the rows.
     pub cells: Vec<usize>,
+    /// [`Table2Config::plant_set`] (absent in journals that had none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub plant_set: Vec<String>,
 }
 
 impl Table2Header {
@@ -150,6 +157,23 @@ impl Table2Header {
     }
 }
 
+/// The scenario error of a bad `--plant-set`, shareable (and compared by its message) so
+/// that [`Table2Error`] stays `Clone` and `PartialEq`.
+#[derive(Clone, Debug)]
+pub struct PlantSetError(pub Arc<crate::scenario::ScenarioError>);
+
+impl PartialEq for PlantSetError {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl fmt::Display for PlantSetError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
 /// A Table II configuration or a set of outcomes that cannot make a table.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
@@ -162,6 +186,8 @@ pub enum Table2Error {
     UnknownCell(usize),
     /// A row's disturbance is invalid (e.g. the Disturbance 2 knock out of range).
     Disturbance(crate::simulation::DisturbanceError),
+    /// A plant override is malformed, unknown or out of range (the key is named).
+    PlantSet(PlantSetError),
     /// Jobs without an outcome (merging incomplete shards).
     Missing {
         missing: usize,
@@ -181,6 +207,7 @@ impl fmt::Display for Table2Error {
             Self::Empty(what) => write!(f, "no {what} to run"),
             Self::UnknownCell(i) => write!(f, "row {i} does not exist (0..{})", CELL_NAMES.len()),
             Self::Disturbance(e) => write!(f, "{e}"),
+            Self::PlantSet(e) => write!(f, "--plant-set: {e}"),
             Self::Missing {
                 missing,
                 total,
@@ -198,6 +225,7 @@ impl std::error::Error for Table2Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             Self::Disturbance(e) => Some(e),
+            Self::PlantSet(e) => Some(e.0.as_ref()),
             _ => None,
         }
     }
@@ -213,6 +241,9 @@ pub struct Table2Config {
     pub controllers: Vec<Table2Controller>,
     /// Indices into [`cells`] of the rows to run (default: all of them).
     pub cells: Vec<usize>,
+    /// `KEY=VALUE` scenario overrides applied, in order, to every trial's plant after its
+    /// randomisation (a plant the controllers' model does not know); empty = none.
+    pub plant_set: Vec<String>,
 }
 
 impl Table2Config {
@@ -229,6 +260,7 @@ impl Table2Config {
                 .map(|c| c.closed_loop.as_ref().map(ClosedLoopOptions::describe))
                 .collect(),
             cells: self.cells.clone(),
+            plant_set: self.plant_set.clone(),
         }
     }
 
@@ -250,6 +282,10 @@ impl Table2Config {
                 trials: self.trials,
             });
         }
+        let mut plant = self.scenario.clone();
+        plant
+            .apply_overrides(&self.plant_set)
+            .map_err(|e| Table2Error::PlantSet(PlantSetError(Arc::new(e))))?;
         let all = cells(self.d2_knock_n);
         for &i in &self.cells {
             let cell = all.get(i).ok_or(Table2Error::UnknownCell(i))?;
@@ -298,15 +334,22 @@ pub const CELL_NAMES: [&str; 8] = [
     "d2obj-150",
 ];
 
+/// What one job runs.
+struct Job<'a> {
+    cell: &'a Cell,
+    controller: &'a Table2Controller,
+    seed: u64,
+    plant_set: &'a [String],
+}
+
 /// One trial's outcome; `None` when `stop` ended it before it finished.
 fn trial(
     scenario: &Scenario,
     plan: &Plan,
-    cell: &Cell,
-    controller: &Table2Controller,
-    seed: u64,
+    job: &Job<'_>,
     stop: Option<&StopToken>,
 ) -> Option<TrialOutcome> {
+    let (cell, controller, seed) = (job.cell, job.controller, job.seed);
     let outcome = |r: Result<TrialSummary, TrialError>| match r {
         Ok(s) => TrialOutcome {
             seed,
@@ -331,6 +374,15 @@ fn trial(
         Ok(c) => c,
         Err(e) => return Some(outcome(Err(e))),
     };
+    // Checked by `Table2Config::validate` on the nominal scenario; a randomised plant that
+    // the overrides leave invalid is this trial's error.
+    if let Err(e) = c.plant_scenario.apply_overrides(job.plant_set) {
+        let reason = e.to_string();
+        return Some(outcome(Err(TrialError::Invalid {
+            what: "plant_set",
+            reason,
+        })));
+    }
     c.stop = stop.cloned();
     let result = match &controller.closed_loop {
         None => run_controller(scenario, plan, &c, ControllerKind::OpenLoop),
@@ -394,7 +446,13 @@ pub fn run_table2_jobs(
         ) else {
             return;
         };
-        if let Some(o) = trial(&config.scenario, plan, cell, controller, seed, stop) {
+        let job = Job {
+            cell,
+            controller,
+            seed,
+            plant_set: &config.plant_set,
+        };
+        if let Some(o) = trial(&config.scenario, plan, &job, stop) {
             done(index, &o);
         }
     };
@@ -443,6 +501,7 @@ pub fn assemble_table2(
         d2_knock_n: header.d2_knock_n,
         controllers: header.controllers.clone(),
         closed_loop_options: header.closed_loop_options.clone(),
+        plant_set: header.plant_set.clone(),
         results: collect(&rows, &header.controllers, header.trials_per_cell, ordered),
     })
 }
@@ -513,6 +572,12 @@ pub fn table2_markdown(t: &Table2) -> String {
         D2_OBJECT_PUSH_N[0].1,
         D2_OBJECT_PUSH_N[1].1
     ));
+    if !t.plant_set.is_empty() {
+        out.push_str(&format!(
+            "\nThe plant differs from the controllers' model: {} (after the randomisation).\n",
+            t.plant_set.join(", ")
+        ));
+    }
     for (name, options) in t.controllers.iter().zip(&t.closed_loop_options) {
         if let Some(o) = options {
             out.push_str(&format!("\n{name}: {o}.\n"));

@@ -118,6 +118,14 @@ impl Scenario {
         Ok(())
     }
 
+    /// Applies `specs` in order, then validates the result: the first bad one is the error.
+    pub fn apply_overrides(&mut self, specs: &[String]) -> Result<(), ScenarioError> {
+        for spec in specs {
+            self.apply_override(spec)?;
+        }
+        self.validate()
+    }
+
     /// Checks every range of the model (see the module `validate`); the error names the key.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         validate::validate(self)
