@@ -712,12 +712,13 @@ impl ClosedLoopController {
         Some(self.with_mass_ratio(self.with_offset(m, offset), ratio))
     }
 
-    /// `m` with the object `ratio` times the modelled mass, if the options estimate it.
+    /// `m` with the object `ratio` times the modelled mass, if the options estimate it (the
+    /// MPC validates the ratio with the rest of the measurement).
     fn with_mass_ratio(&self, m: MpcMeasurement, ratio: f64) -> MpcMeasurement {
-        if self.weight.is_none() || !ratio.is_finite() || ratio <= 0.0 {
-            return m;
+        match self.weight {
+            Some(_) => m.with_object_mass_ratio(ratio),
+            None => m,
         }
-        m.with_object_mass_ratio(ratio)
     }
 
     /// The robot's stiffness gains for the weight estimate (the default plant's until set).
