@@ -213,9 +213,11 @@ pub enum Controller {
     Paper,
     /// This project's closed loop (the default): the paper's, with the MPC's grasp moment
     /// bounded by ½ m_max (0.0445 N·m for P0) before the balance angle and by 0.002 N·m
-    /// past it, and a re-plan at the next plant step when the GelSlim's θ_S moves 0.6°
-    /// (the offline plan unchanged). docs/table2.md has what it wins and loses; the
-    /// --mpc-* and --transient-* flags change it further.
+    /// past it; a re-plan at the next plant step when the GelSlim's θ_S moves 0.6°; the
+    /// estimator's θ_S the median of 0.25 s of GelSlim readings; and the scenario's box and
+    /// pivot planned with until the estimate has pinned them (the offline plan unchanged).
+    /// docs/table2.md has what it wins and loses; the --mpc-*, --transient-*, --estimator-*
+    /// and --geometry-trust-mm flags change it further.
     ClosedLoop,
     /// A diagnostic, not a controller: `closed-loop` fed the plant's true state (no sensor
     /// noise, no estimator), re-planning the moment that state moves. Whether a trial is
@@ -303,6 +305,15 @@ pub struct RobustArgs {
     /// the lifted box, and plan with it.
     #[arg(long)]
     pub weight_estimate: bool,
+    /// The estimator's θ_S at each sample: the median of the GelSlim readings of the last S
+    /// seconds, cut at a step (closed-loop: 0.25; 0 = the newest reading, the paper).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub estimator_tactile_window_s: Option<f64>,
+    /// The MPC plans with the scenario's box size and pivot while the estimator's σ of the
+    /// pivot is above HI mm, with the estimate below LO mm, blended between (closed-loop:
+    /// 10,4; `off` plans with the estimate from the first sample, the paper).
+    #[arg(long, value_name = "HI,LO|off")]
+    pub geometry_trust_mm: Option<String>,
 }
 
 /// A simulated plant that differs from the controllers' model.

@@ -278,10 +278,13 @@ fn sim_csv_replay_columns_put_the_tool_tip_on_b_and_the_gripper_on_the_grasp() {
         assert!((1.0..5.0).contains(&r["f_a_y_n"]), "{}", r["f_a_y_n"]);
         assert!((r["pivot_y_m"]).abs() < 1e-6);
     }
-    // The estimator's box has appeared and is close to the true one.
+    // The estimator's box has appeared. After 5 s (θ_O ≈ 2°) the arc pins ĥ and where B is
+    // (p̂_A,x + ŵ) to a millimetre; how ŵ and p̂_A,x split that is still open (σ ≈ 1.5 cm).
     let last = &rows[rows.len() - 1];
-    assert!((last["est_width_m"] - BOX_M[0]).abs() < 0.01);
-    assert!((last["est_height_m"] - BOX_M[1]).abs() < 0.01);
+    assert!((last["est_height_m"] - BOX_M[1]).abs() < 1e-3, "{last:?}");
+    let b_x = last["est_pivot_x_m"] + last["est_width_m"];
+    assert!((b_x - BOX_M[0]).abs() < 1e-3, "{last:?}");
+    assert!((last["est_width_m"] - BOX_M[0]).abs() < 0.05, "{last:?}");
 }
 
 fn chromium() -> Option<&'static str> {

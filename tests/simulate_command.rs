@@ -109,6 +109,23 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
             "--estimator-rate-hz",
         ),
         (vec!["--weight-estimate"], "closed-loop"),
+        (
+            vec![
+                "--controller",
+                "closed-loop",
+                "--estimator-tactile-window-s",
+                "0.7",
+            ],
+            "estimator_tactile_window_s",
+        ),
+        (
+            vec!["--controller", "closed-loop", "--geometry-trust-mm", "10"],
+            "--geometry-trust-mm",
+        ),
+        (
+            vec!["--controller", "closed-loop", "--geometry-trust-mm", "4,10"],
+            "geometry_trust.nominal_above_std_m",
+        ),
         (vec!["--contact-offset"], "closed-loop"),
         (vec!["--plant-set", "object.mass_kg=-1"], "--plant-set"),
         (vec!["--plant-set", "object.mass_kg=-1"], "object.mass_kg"),

@@ -4,7 +4,7 @@ use tool_manip::experiments::{
     check_closed_loop, ControllerKind, CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS,
 };
 use tool_manip::simulation::{
-    ClosedLoopOptions, SlipTrigger, TransientGate, MAX_COMMAND_DELAY_STEPS,
+    ClosedLoopOptions, GeometryTrust, SlipTrigger, TransientGate, MAX_COMMAND_DELAY_STEPS,
 };
 
 use crate::cli::{Controller, RobustArgs};
@@ -41,6 +41,8 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.command_delay_steps.is_some()
         || a.contact_offset
         || a.weight_estimate
+        || a.estimator_tactile_window_s.is_some()
+        || a.geometry_trust_mm.is_some()
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
@@ -181,8 +183,34 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
     }
     o.contact_offset |= a.contact_offset;
     o.weight_estimate |= a.weight_estimate;
+    if let Some(w) = a.estimator_tactile_window_s {
+        o.estimator_tactile_window_s = w;
+    }
+    if let Some(spec) = &a.geometry_trust_mm {
+        o.geometry_trust = geometry_trust(spec)?;
+    }
     check_closed_loop(&o).map_err(|e| CliError::InvalidInput(e.to_string()))?;
     Ok(o)
+}
+
+/// `--geometry-trust-mm HI,LO` or `off` (the values are range-checked with the options).
+fn geometry_trust(spec: &str) -> Result<Option<GeometryTrust>, CliError> {
+    if spec == "off" {
+        return Ok(None);
+    }
+    let bad = || {
+        invalid(
+            "--geometry-trust-mm",
+            spec,
+            "must be `HI,LO` in mm or `off`",
+        )
+    };
+    let (hi, lo) = spec.split_once(',').ok_or_else(bad)?;
+    let mm = |v: &str| v.trim().parse::<f64>().map_err(|_| bad());
+    Ok(Some(GeometryTrust {
+        nominal_above_std_m: mm(hi)? * 1e-3,
+        estimate_below_std_m: mm(lo)? * 1e-3,
+    }))
 }
 
 /// The `--slip-trigger-*` flags (validated with the options; the library names the field).

@@ -378,9 +378,10 @@ fn bad_slip_trigger_options_name_the_field() {
 }
 
 /// The modelled solve latency: a command solved from the sample at step k acts from step
-/// k + d. With d = 1 (50 ms, above the MPC's measured p99 of ~20 ms) the encoder trigger
-/// still saves the seed-4 knock of `encoder_trigger_reacts_before_the_grasp_slips`; the
-/// gripper follows each new command one plant step later than without the latency.
+/// k + d. With d = 1 (50 ms, above the MPC's measured p99 of ~20 ms) the trigger still
+/// saves seed 3's 150 s knock, which the loop without a trigger loses (on seeds 0-9 the
+/// trigger saves 3, 4 and 6; with the latency only 3); the gripper follows each new
+/// command one plant step later than without the latency.
 #[test]
 fn a_one_step_command_latency_delays_every_command_and_still_saves_the_late_knock() {
     let s = Scenario::p0();
@@ -391,13 +392,19 @@ fn a_one_step_command_latency_delays_every_command_and_still_saves_the_late_knoc
     };
     let e = too_long.validate().unwrap_err().to_string();
     assert!(e.contains("command_delay_steps"), "{e}");
-    let c = tool_manip::experiments::d2_knock_trial(&s, 4, 150.0, -1.10).unwrap();
+    let c = tool_manip::experiments::d2_knock_trial(&s, 3, 150.0, -1.10).unwrap();
     let delayed = ClosedLoopOptions {
         command_delay_steps: 1,
         ..ClosedLoopOptions::recommended()
     };
     let late = run_closed_loop(&s, &p, &c, &delayed).unwrap();
     assert!(late.summary.success, "{:?}", late.summary);
+    let untriggered = ClosedLoopOptions {
+        slip_trigger: None,
+        ..ClosedLoopOptions::recommended()
+    };
+    let lost = run_closed_loop(&s, &p, &c, &untriggered).unwrap();
+    assert!(!lost.summary.success, "{:?}", lost.summary);
     let now = run_closed_loop(&s, &p, &c, &ClosedLoopOptions::recommended()).unwrap();
     // The delayed gripper starts towards each new command one plant step later. At 20 s
     // (before the balance angle, no trigger) only the periodic solve moves it.

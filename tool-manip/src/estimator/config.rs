@@ -39,8 +39,12 @@ pub struct EstimatorConfig {
     /// A contact event (a knock, a push that lifts the box off the tip, B landing elsewhere
     /// on the tip face) is declared when the fitted θ_O changes by more than this between
     /// two accepted samples (the task moves it about 0.2° per 0.5 s sample), or θ_S steps by
-    /// more than this (the median of three readings against the median of the five before).
+    /// more than [`Self::theta_s_event_rad`].
     pub contact_event_rad: f64,
+    /// The θ_S step that declares a contact event: the median of the latest three samples'
+    /// θ_S against the median of the five before. About 4σ of that difference; the default
+    /// is for single GelSlim readings (σ 0.2°), a median of several allows less.
+    pub theta_s_event_rad: f64,
     /// σ of where B sits on the tip face after a contact event (m, ≥ 0; 0 = no doubt). A
     /// uniform position on the 10 mm face is 5 mm / √3. Without
     /// [`Self::estimate_contact_offset`] the fit keeps B at c, and from the event on θ̂_O's
@@ -72,6 +76,7 @@ impl Default for EstimatorConfig {
             tolerance: 1e-8,
             slip_threshold_sigma: 3.0,
             contact_event_rad: 0.75_f64.to_radians(),
+            theta_s_event_rad: 0.75_f64.to_radians(),
             contact_offset_std_m: 5.0e-3 / 3f64.sqrt(),
             estimate_contact_offset: false,
         }
@@ -93,6 +98,7 @@ impl EstimatorConfig {
         positive("tolerance", self.tolerance)?;
         positive("slip_threshold_sigma", self.slip_threshold_sigma)?;
         positive("contact_event_rad", self.contact_event_rad)?;
+        positive("theta_s_event_rad", self.theta_s_event_rad)?;
         non_negative("contact_offset_std_m", self.contact_offset_std_m)?;
         if self.max_iterations == 0 {
             return Err(EstimatorError::invalid(

@@ -171,7 +171,7 @@ impl TactileEstimator {
         let (before, latest) = recent
             .make_contiguous()
             .split_at(THETA_S_EVENT_SAMPLES - EVENT_SAMPLES);
-        (median(latest) - median(before)).abs() > self.config.contact_event_rad
+        (median(latest) - median(before)).abs() > self.config.theta_s_event_rad
     }
 
     fn skip(&mut self) -> Result<&Estimate, EstimatorError> {

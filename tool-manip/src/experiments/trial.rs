@@ -7,8 +7,8 @@ use serde::Serialize;
 use crate::planner::Plan;
 use crate::scenario::Scenario;
 use crate::simulation::{
-    run_trial, ClosedLoopController, ClosedLoopOptions, OpenLoopController, TrialConfig,
-    TrialError, TrialResult,
+    median_noise_factor, run_trial, tool_angle_std_rad, ClosedLoopController, ClosedLoopOptions,
+    OpenLoopController, TrialConfig, TrialError, TrialResult,
 };
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -101,6 +101,13 @@ pub fn run_closed_loop(
     c.estimator_period_s = options.estimator_period_s;
     c.oracle = options.oracle;
     c.estimator.estimate_contact_offset = options.contact_offset;
+    c.tactile_window_s = options.estimator_tactile_window_s;
+    if c.tactile_window_s > 0.0 {
+        c.estimator.tool_angle_std_rad =
+            tool_angle_std_rad(&c.encoder, &c.tactile, c.tactile_window_s);
+        // The θ_S step test keeps its false-alarm rate: the same number of σ of a median.
+        c.estimator.theta_s_event_rad *= median_noise_factor(&c.tactile, c.tactile_window_s);
+    }
     let plant = c.plant.clone();
     run_trial(nominal, plan, &c, |s, reference, start| {
         ClosedLoopController::with_options(s, reference, start, options.clone())

@@ -175,6 +175,15 @@ impl MpcOptions {
 /// * warm `mu_init 1e-8` (PERF.md has 1e-6): 4 iterations median vs 8, and a more accurate
 ///   objective at `tol 1e-6` (1.3e-5 from J* vs 1.2e-4 with 1e-6: the bias is ~μ per active
 ///   bound); 1e-9 lengthens the tail (p95 10). `warm_start_*_push/frac 1e-6` (1e-3: 6).
+/// * `warm_start_mult_bound_push 1e-5` (x and slack pushes stay 1e-6): the floor of the
+///   shifted bound multipliers. Every warm solve spends its first iterations on the active
+///   set change (steps cut by the fraction to the boundary, μ stays 1e-8, no restoration or
+///   inertia correction); a floor of 1e-5 instead of 1e-6 shortens that, in the kkt
+///   bench's 29 warm steps 4.0 iterations mean (p50 4, max 7) instead of 4.4 (p50 5, max 8),
+///   over 79 steps p95 7 instead of 9; the closed-loop bench (3 trials per cell) 2.68
+///   instead of 2.74 mean, same quantiles and outcomes. Step costs move 6e-9 relative
+///   (median; max 6e-8 over the 29 steps, 1.7e-7 over 79), far inside the 1.5e-5 that both
+///   stay from the `tol 1e-10` optimum. 1e-4 or 3e-6 help less, 1e-8 not at all.
 /// * `tol 1e-6`: 1e-8 costs 8-12 warm iterations.
 /// * SCOTCH ordering (`mumps_pivot_order 3`): its 12 ms analysis is paid once, because
 ///   re-optimisation with `mumps_permuting_scaling 0` skips MUMPS's analysis, and its
@@ -225,7 +234,7 @@ impl Default for MpcSolverOptions {
             cold_mu_init: 0.1,
             warm_mu_init: 1e-8,
             warm_bound_push: 1e-6,
-            warm_mult_bound_push: 1e-6,
+            warm_mult_bound_push: 1e-5,
             min_refinement_steps: 0,
             print_level: 0,
             extra: Vec::new(),

@@ -7,12 +7,14 @@ mod clock;
 mod encoder;
 mod faults;
 mod history;
+mod reading_window;
 mod tactile;
 
 pub use clock::SampleClock;
 pub use encoder::{Encoder, EncoderConfig, EncoderSample};
 pub use faults::{FaultConfig, FaultModel, SampleFault};
 pub use history::SignalHistory;
+pub use reading_window::{median, ReadingWindow};
 pub use tactile::{TactileConfig, TactileSample, TactileSensor};
 
 /// A sensor configuration value that is out of range, named by its field.

@@ -110,6 +110,29 @@ impl TactileSensor {
         out
     }
 
+    /// The reading available at `time_s` of a grasp that has been at rest (θ_S, moment)
+    /// for at least the latency: captured at `time_s` − latency, so none is waited for.
+    /// Once, before the first [`observe`](Self::observe), so a trial's first estimate can
+    /// be taken before the first command moves anything.
+    pub fn observe_at_rest(
+        &mut self,
+        time_s: f64,
+        true_theta_s_rad: f64,
+        grasp_moment_nm: f64,
+    ) -> Option<TactileSample> {
+        let delay = self.config.latency_s + self.faults.extra_delay_s();
+        let capture = time_s - delay;
+        self.truth
+            .record(capture, [true_theta_s_rad, grasp_moment_nm]);
+        self.truth
+            .record(time_s, [true_theta_s_rad, grasp_moment_nm]);
+        let reading = self.reading(capture)?;
+        Some(TactileSample {
+            time_s,
+            theta_s_rad: reading,
+        })
+    }
+
     fn reading(&mut self, capture_s: f64) -> Option<f64> {
         let [theta, moment] = self.truth.at(capture_s)?;
         let elastic = self

@@ -18,12 +18,13 @@ use crate::plant::{GripperCommand, PlantConfig};
 use crate::scenario::Scenario;
 
 use super::controller::{Controller, Sensed, SolveRecord};
+use super::geometry_trust::GeometryTrust;
 use super::open_loop::OpenLoopController;
 use super::runner::ESTIMATOR_PERIOD_S;
 use super::slip_trigger::SlipTrigger;
 use super::weight_estimate::{WeightEstimator, WeightSample};
 use crate::planner::Reference;
-use crate::sensors::{EncoderSample, TactileSample};
+use crate::sensors::{EncoderSample, ReadingWindow, TactileSample};
 
 /// Why closed-loop options or a controller were refused; names the field.
 #[derive(Debug)]
@@ -177,7 +178,22 @@ pub struct ClosedLoopOptions {
     /// with that mass. Off by default (the paper's model masses): on Table II's seeds 0-9 it
     /// changed no outcome and lowered the coverage after the 40 s knock (docs/table2.md).
     pub weight_estimate: bool,
+    /// The estimator's θ_S at each sample: the median of the GelSlim readings of this many
+    /// seconds before it, cut at a step ([`crate::sensors::ReadingWindow::median_since_step`]),
+    /// with the estimator's tool-angle σ lowered to match; 0 = the newest reading alone (the
+    /// paper, MODEL.md §2.11). At most [`MAX_TACTILE_WINDOW_S`].
+    pub estimator_tactile_window_s: f64,
+    /// Plan with the scenario's box size and pivot until the estimator has pinned them
+    /// ([`GeometryTrust`]); `None` (the paper): with the estimate from the first sample on.
+    pub geometry_trust: Option<GeometryTrust>,
 }
+
+/// The largest [`ClosedLoopOptions::estimator_tactile_window_s`]: one estimator period.
+pub const MAX_TACTILE_WINDOW_S: f64 = ESTIMATOR_PERIOD_S;
+
+/// The recommended closed loop's [`ClosedLoopOptions::estimator_tactile_window_s`]: about
+/// seven 30 Hz readings, which halve the tactile noise of a sample, at 0.12 s of lag.
+pub const RECOMMENDED_TACTILE_WINDOW_S: f64 = 0.25;
 
 /// The largest [`ClosedLoopOptions::command_delay_steps`]: half a second at the 20 Hz plant.
 pub const MAX_COMMAND_DELAY_STEPS: usize = 10;
@@ -196,6 +212,8 @@ impl Default for ClosedLoopOptions {
             command_delay_steps: 0,
             contact_offset: false,
             weight_estimate: false,
+            estimator_tactile_window_s: 0.0,
+            geometry_trust: None,
         }
     }
 }
@@ -213,8 +231,11 @@ impl ClosedLoopOptions {
     /// the tool holds the box back and a moment budget there lowers the normal force at B;
     /// and a tactile slip trigger ([`SlipTrigger::default`]: θ_S moving 0.6° from the last
     /// solve's re-plans at the next plant step with a fresh estimate), which saves the
-    /// late pushes that the 2 Hz loop answers too late. Everything else as the paper; the
-    /// offline plan is unchanged. Chosen from the Disturbance 2 screens in docs/table2.md.
+    /// late pushes that the 2 Hz loop answers too late. The estimator's θ_S is the median
+    /// of 0.25 s of GelSlim readings ([`RECOMMENDED_TACTILE_WINDOW_S`]), and the MPC plans
+    /// with the scenario's box and pivot until the estimator has pinned the pivot
+    /// ([`GeometryTrust::RECOMMENDED`]). Everything else as the paper; the offline plan is
+    /// unchanged. Chosen from the screens in docs/table2.md.
     pub fn recommended() -> Self {
         let grasp = crate::plant::PlantConfig::default();
         let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
@@ -225,6 +246,8 @@ impl ClosedLoopOptions {
                 ..MpcOptions::default()
             },
             slip_trigger: Some(SlipTrigger::default()),
+            estimator_tactile_window_s: RECOMMENDED_TACTILE_WINDOW_S,
+            geometry_trust: Some(GeometryTrust::RECOMMENDED),
             ..Self::default()
         }
     }
@@ -283,6 +306,19 @@ impl ClosedLoopOptions {
         if self.weight_estimate {
             parts.push("the object's mass estimated from the holding force".to_owned());
         }
+        if let Some(t) = &self.geometry_trust {
+            parts.push(format!(
+                "the scenario's box and pivot planned with until σ(p̂_A,x) < {:.0} mm, the estimate's below {:.0} mm",
+                t.nominal_above_std_m * 1e3,
+                t.estimate_below_std_m * 1e3
+            ));
+        }
+        if self.estimator_tactile_window_s > 0.0 {
+            parts.push(format!(
+                "estimator θ_S the median of {:.2} s of GelSlim readings",
+                self.estimator_tactile_window_s
+            ));
+        }
         if self.command_delay_steps > 0 {
             parts.push(format!(
                 "commands take effect {} plant steps after their sample",
@@ -318,6 +354,17 @@ impl ClosedLoopOptions {
                     "{} must be at most {MAX_COMMAND_DELAY_STEPS} plant steps",
                     self.command_delay_steps
                 ),
+            });
+        }
+        if let Some(t) = &self.geometry_trust {
+            t.validate()
+                .map_err(|(field, reason)| ClosedLoopError::Invalid { field, reason })?;
+        }
+        let w = self.estimator_tactile_window_s;
+        if !(w.is_finite() && (0.0..=MAX_TACTILE_WINDOW_S).contains(&w)) {
+            return Err(ClosedLoopError::Invalid {
+                field: "estimator_tactile_window_s",
+                reason: format!("{w} s must be in [0, {MAX_TACTILE_WINDOW_S}] s"),
             });
         }
         let p = self.estimator_period_s;
@@ -362,14 +409,14 @@ pub struct ClosedLoopController {
     /// The per-solve budget after the first solve; the first (cold) one gets at least
     /// [`FIRST_SOLVE_BUDGET`], as the robot waits for it before it moves.
     steady_deadline: Option<std::time::Duration>,
-    /// Readings kept for the transient gate (longer than one period).
-    history_s: f64,
     start: OpenLoopController,
     period_s: f64,
     next_solve_s: f64,
     tool_gamma_rad: f64,
     /// [`ClosedLoopOptions::contact_offset`].
     contact_offset: bool,
+    /// [`ClosedLoopOptions::geometry_trust`] and the scenario it falls back to.
+    geometry_trust: Option<(GeometryTrust, Scenario)>,
     /// Half the tip face's width: |d̂| beyond it would put B off the face.
     tip_half_width_m: f64,
     /// [`ClosedLoopOptions::weight_estimate`]'s estimator.
@@ -380,8 +427,9 @@ pub struct ClosedLoopController {
     /// The plan, for the weight estimate's stuck-box test.
     reference: Reference,
     /// Recent finite GelSlim readings (capture times and values): the MPC gets
-    /// their median, so a spike or a NaN sample never reaches it.
-    tactile: VecDeque<(f64, f64)>,
+    /// their median, so a spike or a NaN sample never reaches it. Kept for the longer of
+    /// a period and the transient gate's and the trigger's windows.
+    tactile: ReadingWindow,
     held: Option<GripperCommand>,
     /// Solved commands not yet in effect: (the `command` call that applies it, command).
     delayed: VecDeque<(u64, GripperCommand)>,
@@ -458,19 +506,19 @@ impl ClosedLoopController {
             last_transient_s: None,
             replan_pending: false,
             slow_left: 0,
-            history_s,
             start: OpenLoopController::new(scenario, reference.clone(), start_gripper_pose),
             reference,
             period_s,
             next_solve_s: period_s,
             tool_gamma_rad: scenario.tool.gamma_rad,
             contact_offset: options.contact_offset,
+            geometry_trust: options.geometry_trust.map(|t| (t, scenario.clone())),
             tip_half_width_m: 0.5 * scenario.tool.tip_width_m,
             weight: options
                 .weight_estimate
                 .then(|| WeightEstimator::new(scenario, &PlantConfig::default())),
             in_effect: None,
-            tactile: VecDeque::new(),
+            tactile: ReadingWindow::new(history_s),
             held: None,
             delayed: VecDeque::new(),
             calls: 0,
@@ -489,31 +537,16 @@ impl ClosedLoopController {
 
     /// Keeps the finite tactile readings of the last MPC period.
     fn record_tactile(&mut self, tactile: Option<TactileSample>) {
-        let Some(t) = tactile.filter(|t| t.theta_s_rad.is_finite()) else {
-            return;
-        };
-        if self
-            .tactile
-            .back()
-            .is_some_and(|&(time, _)| time == t.time_s)
-        {
-            return;
-        }
-        self.tactile.push_back((t.time_s, t.theta_s_rad));
-        while self
-            .tactile
-            .front()
-            .is_some_and(|&(time, _)| time < t.time_s - self.history_s)
-        {
-            self.tactile.pop_front();
+        if let Some(t) = tactile {
+            self.tactile.push(t.time_s, t.theta_s_rad);
         }
     }
 
     /// Median θ_S of the readings of the last MPC period (since the last trigger's window).
     fn theta_s_median_rad(&self) -> f64 {
-        let now = self.tactile.back().map_or(0.0, |&(t, _)| t);
+        let now = self.tactile.latest().map_or(0.0, |(t, _)| t);
         let from = (now - self.period_s).max(self.theta_s_since_s);
-        self.median_between(from, now).unwrap_or(0.0)
+        self.tactile.median_between(from, now).unwrap_or(0.0)
     }
 
     /// Keeps the encoder positions of the trigger's window.
@@ -566,11 +599,11 @@ impl ClosedLoopController {
             self.trigger_pending = true;
             return true;
         }
-        let Some(&(now, _)) = self.tactile.back() else {
+        let Some((now, _)) = self.tactile.latest() else {
             return false;
         };
         let window_start = now - t.window_s;
-        let Some(recent) = self.median_between(window_start + 1e-6, now) else {
+        let Some(recent) = self.tactile.median_between(window_start + 1e-6, now) else {
             return false;
         };
         if t.fires(time_s, recent, solved_theta_s, solved_at) {
@@ -578,26 +611,6 @@ impl ClosedLoopController {
             self.theta_s_since_s = window_start;
         }
         self.trigger_pending
-    }
-
-    /// Median of the readings captured in (from, to].
-    fn median_between(&self, from_s: f64, to_s: f64) -> Option<f64> {
-        let mut v: Vec<f64> = self
-            .tactile
-            .iter()
-            .filter(|&&(t, _)| t > from_s - 1e-9 && t <= to_s + 1e-9)
-            .map(|&(_, x)| x)
-            .collect();
-        if v.is_empty() {
-            return None;
-        }
-        v.sort_by(f64::total_cmp);
-        let mid = v.len() / 2;
-        Some(if v.len() % 2 == 1 {
-            v[mid]
-        } else {
-            0.5 * (v[mid - 1] + v[mid])
-        })
     }
 
     /// The command of knot `z` with the tool rotation limited to `scale` Δ_T from the
@@ -620,7 +633,7 @@ impl ClosedLoopController {
     /// `command` with its pose moved `press_m` along the tool axis towards the tip (the
     /// tool angle from the commanded gripper angle and the latest θ_S).
     fn pressed(&self, mut command: GripperCommand, press_m: f64) -> GripperCommand {
-        let theta_s = self.tactile.back().map_or(0.0, |&(_, x)| x);
+        let theta_s = self.tactile.latest().map_or(0.0, |(_, x)| x);
         let theta_t = command.pose[2] + theta_s + self.tool_gamma_rad;
         // The tip lies along +y of Σ_T from the grasp.
         command.pose[0] -= press_m * theta_t.sin();
@@ -633,11 +646,13 @@ impl ClosedLoopController {
         let Some(g) = self.gate else {
             return false;
         };
-        let Some(&(now, _)) = self.tactile.back() else {
+        let Some((now, _)) = self.tactile.latest() else {
             return false;
         };
-        let recent = self.median_between(now - 0.1, now);
-        let earlier = self.median_between(now - g.window_s - 0.1, now - g.window_s);
+        let recent = self.tactile.median_between(now - 0.1, now);
+        let earlier = self
+            .tactile
+            .median_between(now - g.window_s - 0.1, now - g.window_s);
         if let (Some(a), Some(b)) = (recent, earlier) {
             if (a - b).abs() > g.threshold_rad {
                 self.last_transient_s = Some(time_s);
@@ -694,13 +709,19 @@ impl ClosedLoopController {
         }
         let estimate = sensed.estimate?;
         let encoder = sensed.encoder?;
+        let (size_m, pivot_m) = self
+            .geometry_trust
+            .as_ref()
+            .map_or((estimate.size_m, estimate.pivot_m), |(t, s)| {
+                t.geometry(s, estimate)
+            });
         let m = MpcMeasurement::from_sensors(
             estimate.theta_o_rad,
             encoder.pose[2],
             self.theta_s_median_rad(),
             self.tool_gamma_rad,
-            estimate.size_m,
-            estimate.pivot_m,
+            size_m,
+            pivot_m,
         );
         let offset = estimate
             .contact_event_s
@@ -739,7 +760,7 @@ impl ClosedLoopController {
         ) else {
             return;
         };
-        let theta_s_rad = self.tactile.back().map_or(f64::NAN, |&(_, x)| x);
+        let theta_s_rad = self.tactile.latest().map_or(f64::NAN, |(_, x)| x);
         w.add(&WeightSample {
             command,
             gripper_pose: encoder.pose,

@@ -15,8 +15,8 @@ use crate::plant::{
 };
 use crate::scenario::Scenario;
 use crate::sensors::{
-    Encoder, EncoderConfig, EncoderSample, FaultConfig, FaultModel, TactileConfig, TactileSample,
-    TactileSensor,
+    Encoder, EncoderConfig, EncoderSample, FaultConfig, FaultModel, ReadingWindow, TactileConfig,
+    TactileSample, TactileSensor,
 };
 
 use super::controller::{Controller, Sensed, SolveRecord, Truth};
@@ -53,6 +53,9 @@ pub struct TrialConfig {
     /// When set (e.g. by SIGINT), the trial ends at its next plant step with
     /// [`TrialError::Stopped`].
     pub stop: Option<StopToken>,
+    /// The estimator's θ_S: the median of the GelSlim readings of this window (s) before
+    /// each sample; 0 = the newest reading (the paper). Set by the closed loop's options.
+    pub tactile_window_s: f64,
     /// Hand the controller the plant's true state every step ([`Sensed::truth`]): the
     /// oracle diagnostic, never a real controller's input.
     pub oracle: bool,
@@ -80,6 +83,7 @@ impl TrialConfig {
             estimator_period_s: ESTIMATOR_PERIOD_S,
             stop: None,
             oracle: false,
+            tactile_window_s: 0.0,
         }
     }
 
@@ -103,6 +107,13 @@ impl TrialConfig {
             return Err(invalid(
                 "estimator_period_s",
                 format!("{period:?} s: must be in [{step}, {MAX_TRIAL_S}] s"),
+            ));
+        }
+        let window = self.tactile_window_s;
+        if !(window >= 0.0 && window <= period) {
+            return Err(invalid(
+                "tactile_window_s",
+                format!("{window:?} s: must be in [0, estimator_period_s = {period}] s"),
             ));
         }
         if !(self.post_failure_s >= 0.0 && self.post_failure_s <= MAX_TRIAL_S) {
@@ -312,6 +323,30 @@ fn setup<E: Into<Box<dyn std::error::Error + Send + Sync>>>(e: E) -> TrialError 
     TrialError::Setup(e.into())
 }
 
+/// Four σ of one GelSlim reading, and at least two quanta: what the estimator's θ_S median
+/// treats as a step rather than noise.
+fn tactile_step_rad(c: &TactileConfig) -> f64 {
+    (4.0 * c.std_rad).max(2.0 * c.quantum_rad)
+}
+
+/// σ of the median of the GelSlim readings of `window_s` over σ of one reading:
+/// √(π / 2n) for n ≥ 2 readings (a median's large-n efficiency), 1 for the newest alone.
+pub fn median_noise_factor(tactile: &TactileConfig, window_s: f64) -> f64 {
+    let n = (window_s * tactile.rate_hz).floor();
+    if n >= 2.0 {
+        (std::f64::consts::FRAC_PI_2 / n).sqrt()
+    } else {
+        1.0
+    }
+}
+
+/// The estimator's tool-angle σ (θ_T = θ_G + θ_S + γ_T) when θ_S is the median of the GelSlim
+/// readings of `window_s`: the encoder's σ and the median's ([`median_noise_factor`]).
+pub fn tool_angle_std_rad(encoder: &EncoderConfig, tactile: &TactileConfig, window_s: f64) -> f64 {
+    let median = tactile.std_rad * median_noise_factor(tactile, window_s);
+    encoder.angle_std_rad.hypot(median)
+}
+
 /// Latest sensor readings and the estimator, updated as the plant steps.
 struct Perception {
     encoder: Encoder,
@@ -325,6 +360,11 @@ struct Perception {
     /// θ̂_O − θ_O and σ of θ̂_O of every update before a failure.
     errors: Vec<(f64, f64)>,
     slip_flagged: bool,
+    /// GelSlim readings of the last `tactile_window_s`, for the estimator's θ_S median.
+    recent_tactile: ReadingWindow,
+    tactile_window_s: f64,
+    /// A θ_S change the median does not average across (a slip, not noise).
+    tactile_step_rad: f64,
 }
 
 impl Perception {
@@ -342,6 +382,9 @@ impl Perception {
             period_s: c.estimator_period_s,
             errors: Vec::new(),
             slip_flagged: false,
+            recent_tactile: ReadingWindow::new(c.tactile_window_s),
+            tactile_window_s: c.tactile_window_s,
+            tactile_step_rad: tactile_step_rad(&c.tactile),
         })
     }
 
@@ -359,6 +402,34 @@ impl Perception {
             .pop()
         {
             self.last_tactile = Some(s);
+            self.recent_tactile.push(s.time_s, s.theta_s_rad);
+        }
+    }
+
+    /// The readings at t = 0 of the grasp at rest, where the robot found the contact, and
+    /// the estimator's first update from them: its gauge sample (θ_O,0 = 0) is taken while
+    /// the box is known to be flat, before the first command can lift it.
+    fn start_at_rest(&mut self, gripper: [f64; 3], theta_s_rad: f64, true_theta_o: f64) {
+        if let Some(s) = self.encoder.observe(0.0, gripper).pop() {
+            self.last_encoder = Some(s);
+        }
+        // No grasp moment is known before the plant's first step; it only matters with a
+        // compliant gel, whose offset the first step's reading then adds.
+        if let Some(s) = self.tactile.observe_at_rest(0.0, theta_s_rad, 0.0) {
+            self.last_tactile = Some(s);
+            self.recent_tactile.push(s.time_s, s.theta_s_rad);
+        }
+        self.update(0.0, true_theta_o, false);
+    }
+
+    /// The estimator's θ_S at `time_s`: the newest reading, or the median of the window's.
+    fn theta_s_rad(&self, time_s: f64) -> f64 {
+        if self.tactile_window_s > 0.0 {
+            self.recent_tactile
+                .median_since_step(time_s, self.tactile_window_s, self.tactile_step_rad)
+                .unwrap_or(f64::NAN)
+        } else {
+            self.last_tactile.map_or(f64::NAN, |t| t.theta_s_rad)
         }
     }
 
@@ -381,7 +452,7 @@ impl Perception {
             time_s,
             p_s_m: [e.pose[0], e.pose[1]],
             theta_g_rad: e.pose[2],
-            theta_s_rad: self.last_tactile.map_or(f64::NAN, |t| t.theta_s_rad),
+            theta_s_rad: self.theta_s_rad(time_s),
         };
         if let Ok(est) = self.estimator.push(&m, &self.tool) {
             if !failed {
@@ -426,6 +497,11 @@ pub fn run_trial<'a>(
     let mut plant = Plant::new(&c.plant_scenario, &c.plant, start).map_err(setup)?;
     let mut controller = make(nominal, reference.clone(), start_gripper)?;
     let mut perception = Perception::new(c, nominal)?;
+    perception.start_at_rest(
+        start_gripper,
+        plant.grasp_pose()[2],
+        plant.state().q[OBJECT + 2],
+    );
     let mut monitor = FailureMonitor::new(plant.pivot_a_m());
     let steps = (duration / c.plant.step_s).round() as usize;
     let goal = nominal.task.goal_theta_o_rad;
