@@ -228,7 +228,20 @@ void read_fallback_statistics(IpoptApplication& app, TmSolveOutput* out) {
   out->n_hess_evals = orig->h_evals();
 }
 
-void read_statistics(IpoptApplication& app, TmSolveOutput* out) {
+// Statuses returned before the algorithm starts: Ipopt's data then holds no count of
+// this solve (3.11 leaves IpoptData's iteration counter uninitialised, or stale).
+bool algorithm_ran(Ipopt::ApplicationReturnStatus status) {
+  return status != Ipopt::Invalid_Option && status != Ipopt::Invalid_Problem_Definition &&
+         status != Ipopt::Not_Enough_Degrees_Of_Freedom;
+}
+
+void read_statistics(IpoptApplication& app, Ipopt::ApplicationReturnStatus status,
+                     TmSolveOutput* out) {
+  if (!algorithm_ran(status)) {
+    const Number unknown = std::numeric_limits<Number>::quiet_NaN();
+    out->dual_inf = out->constr_viol = out->complementarity = out->kkt_error = unknown;
+    return;
+  }
   SmartPtr<SolveStatistics> stats = app.Statistics();
   if (!IsValid(stats)) {
     read_fallback_statistics(app, out);
@@ -849,7 +862,7 @@ Int tm_app_solve(TmIpoptApp* app, const TmProblem* problem, Bool reoptimize,
       app->app->Options()->SetStringValue("warm_start_same_structure", "no");
       status = app->app->OptimizeTNLP(tnlp);
     }
-    read_statistics(*app->app, out);
+    read_statistics(*app->app, status, out);
     out->mumps_analyses = static_cast<Int>(g_analyses - analyses_before);
     out->mumps_analyses_reused = static_cast<Int>(g_reused - reused_before);
     out->mumps_factorizations = static_cast<Int>(g_factorizations - factorizations_before);

@@ -201,3 +201,26 @@ fn options_the_solver_manages_are_refused_and_overrides_are_reported() {
     let sol = s.solve(&mut Hs071::default()).unwrap();
     assert!(sol.stats.overridden_options.is_empty());
 }
+
+/// Two options Ipopt accepts one by one but refuses together end the solve before its
+/// first iteration: the statistics say 0 iterations, not the count Ipopt's data still
+/// holds from the solve before (or its uninitialised counter), and the next solve with a
+/// valid combination still works.
+#[test]
+fn a_solve_refused_before_it_starts_counts_no_iterations() {
+    let mut s = Solver::new().unwrap();
+    s.set_option("mu_strategy", "monotone").unwrap();
+    let first = s.solve(&mut Hs071::default()).unwrap();
+    assert!(first.stats.iterations > 0);
+    s.set_option("mehrotra_algorithm", "yes").unwrap();
+    for _ in 0..2 {
+        let err = s.solve(&mut Hs071::default()).unwrap_err();
+        assert_eq!(err.status(), Some(Status::InvalidOption), "{err}");
+        let stats = &err.failed().unwrap().stats;
+        assert_eq!(stats.iterations, 0, "{stats:?}");
+        assert!(stats.dual_infeasibility.is_nan(), "{stats:?}");
+    }
+    s.set_option("mehrotra_algorithm", "no").unwrap();
+    let again = s.solve(&mut Hs071::default()).unwrap();
+    assert_eq!(again.stats.iterations, first.stats.iterations);
+}
