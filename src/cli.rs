@@ -214,8 +214,9 @@ pub enum Controller {
     /// This project's closed loop (the default): the paper's, with the MPC's grasp moment
     /// bounded by ½ m_max (0.0445 N·m for P0) before the balance angle and by 0.002 N·m
     /// past it; a re-plan at the next plant step when the GelSlim's θ_S moves 0.6°; the
-    /// estimator's θ_S the median of 0.25 s of GelSlim readings; and the scenario's box and
-    /// pivot planned with until the estimate has pinned them (the offline plan unchanged).
+    /// estimator's θ_S the median of 0.25 s of GelSlim readings; the scenario's box and
+    /// pivot planned with until the estimate has pinned them; and the object's mass estimated
+    /// from the force that holds it (the offline plan unchanged).
     /// docs/table2.md has what it wins and loses; the --mpc-*, --transient-*, --estimator-*
     /// and --geometry-trust-mm flags change it further.
     ClosedLoop,
@@ -302,9 +303,12 @@ pub struct RobustArgs {
     #[arg(long)]
     pub contact_offset: bool,
     /// Offset-free action: estimate the object's mass from the stiffness force that holds
-    /// the lifted box, and plan with it.
-    #[arg(long)]
+    /// the lifted box, and plan with it (on in closed-loop; this turns it on elsewhere).
+    #[arg(long, conflicts_with = "no_weight_estimate")]
     pub weight_estimate: bool,
+    /// Plan with the model's object mass (closed-loop estimates it by default).
+    #[arg(long)]
+    pub no_weight_estimate: bool,
     /// The estimator's θ_S at each sample: the median of the GelSlim readings of the last S
     /// seconds, cut at a step (closed-loop: 0.25; 0 = the newest reading, the paper).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]

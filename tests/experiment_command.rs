@@ -181,7 +181,7 @@ fn table2_runs_a_chosen_row_with_the_paper_and_closed_loop_columns() {
 }
 
 /// `--plant-set` gives every trial a plant the model does not know: a box 1.5× the model's
-/// is never lifted by `closed-loop`, and is with `--weight-estimate`; the override is in the
+/// is never lifted by `closed-loop --no-weight-estimate`, and is by `closed-loop`; the override is in the
 /// table and its journal header, and a bad one is refused before any trial runs.
 #[test]
 fn table2_plant_set_runs_a_plant_the_model_does_not_know() {
@@ -212,8 +212,8 @@ fn table2_plant_set_runs_a_plant_the_model_does_not_know() {
         assert!(md.contains("object.mass_kg=0.45"), "{md}");
         json["results"][0]["successes"].as_u64().unwrap()
     };
-    assert_eq!(successes(&[], "model"), 0);
-    assert_eq!(successes(&["--weight-estimate"], "weighed"), 1);
+    assert_eq!(successes(&["--no-weight-estimate"], "model"), 0);
+    assert_eq!(successes(&[], "weighed"), 1);
     for (bad, needle) in [
         ("object.mass_kg=-1", "object.mass_kg"),
         ("object.nonsense=1", "object.nonsense"),

@@ -141,7 +141,7 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
 }
 
 /// `--plant-set` changes the simulated plant only: the summary reports the plant's mass, and
-/// the closed loop's weight estimate is in the summary only when asked for.
+/// the closed loop's weight estimate (on by default) is in the summary.
 #[test]
 fn plant_set_changes_the_plant_not_the_model() {
     let scratch = Scratch::new("simulate-plant-set");

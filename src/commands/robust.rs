@@ -41,6 +41,7 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.command_delay_steps.is_some()
         || a.contact_offset
         || a.weight_estimate
+        || a.no_weight_estimate
         || a.estimator_tactile_window_s.is_some()
         || a.geometry_trust_mm.is_some()
 }
@@ -182,7 +183,7 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
         o.command_delay_steps = n;
     }
     o.contact_offset |= a.contact_offset;
-    o.weight_estimate |= a.weight_estimate;
+    o.weight_estimate = (o.weight_estimate || a.weight_estimate) && !a.no_weight_estimate;
     if let Some(w) = a.estimator_tactile_window_s {
         o.estimator_tactile_window_s = w;
     }

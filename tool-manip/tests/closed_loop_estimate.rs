@@ -46,25 +46,35 @@ fn the_gauge_reading_is_taken_at_rest_before_the_first_command() {
 fn the_mpc_plans_with_the_scenario_geometry_until_the_pivot_is_pinned() {
     let (s, p) = p0();
     let c = trial_config(&s, 8, &[]).unwrap();
+    // Without the weight estimate, whose stuck-box integrator also lifts this box.
+    let trusted = ClosedLoopOptions {
+        weight_estimate: false,
+        ..ClosedLoopOptions::recommended()
+    };
     let trusting = ClosedLoopOptions {
         geometry_trust: None,
-        ..ClosedLoopOptions::recommended()
+        ..trusted.clone()
     };
     let lost = run_closed_loop(&s, &p, &c, &trusting).unwrap();
     assert!(!lost.summary.success, "{:?}", lost.summary);
-    let r = run_closed_loop(&s, &p, &c, &ClosedLoopOptions::recommended()).unwrap();
+    let r = run_closed_loop(&s, &p, &c, &trusted).unwrap();
     assert!(r.summary.success, "{:?}", r.summary);
 }
 
 /// The 40 s knock of seed 6 slides B 1.5 mm along the tip face while θ_S steps 0.72°,
 /// below the 0.75° that a single GelSlim reading needs. The median of 0.25 s of readings
 /// has half the noise, so its step test (at the same σ multiple) declares the event and
-/// widens the band: the coverage stays above 0.9 (0.51 without the event).
+/// widens the band: the coverage stays above 0.9 (0.51 without the event). (With the
+/// weight estimate too, the path after the knock differs and the event comes at 42.5 s.)
 #[test]
 fn a_gelslim_median_sees_the_step_of_a_sliding_contact() {
     let (s, p) = p0();
     let c = d2_knock_trial(&s, 6, 40.0, -1.20).unwrap();
-    let r = run_closed_loop(&s, &p, &c, &ClosedLoopOptions::recommended()).unwrap();
+    let options = ClosedLoopOptions {
+        weight_estimate: false,
+        ..ClosedLoopOptions::recommended()
+    };
+    let r = run_closed_loop(&s, &p, &c, &options).unwrap();
     let event = r
         .summary
         .estimator_contact_event_s

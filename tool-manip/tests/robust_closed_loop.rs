@@ -430,14 +430,16 @@ fn a_one_step_command_latency_delays_every_command_and_still_saves_the_late_knoc
 fn the_weight_estimate_tracks_a_heavier_and_a_lighter_box() {
     let s = Scenario::p0();
     let p = plan(&s, &PlannerOptions::default()).unwrap();
-    let weighed = ClosedLoopOptions {
-        weight_estimate: true,
+    let weighed = ClosedLoopOptions::recommended();
+    assert!(weighed.weight_estimate, "on in the recommended closed loop");
+    let model_mass = ClosedLoopOptions {
+        weight_estimate: false,
         ..ClosedLoopOptions::recommended()
     };
     for factor in [1.5, 0.5] {
         let mut c = TrialConfig::new(&s);
         c.plant_scenario.object.mass_kg *= factor;
-        let nominal = run_closed_loop(&s, &p, &c, &ClosedLoopOptions::recommended()).unwrap();
+        let nominal = run_closed_loop(&s, &p, &c, &model_mass).unwrap();
         assert!(!nominal.summary.success, "{factor}: {:?}", nominal.summary);
         assert_eq!(nominal.summary.controller_object_mass_ratio, None);
         let r = run_closed_loop(&s, &p, &c, &weighed).unwrap();

@@ -175,8 +175,9 @@ pub struct ClosedLoopOptions {
     pub contact_offset: bool,
     /// Offset-free action on the object's weight: the controller estimates m̂_O / m_O from
     /// the stiffness force that holds the lifted box ([`WeightEstimator`]) and the MPC plans
-    /// with that mass. Off by default (the paper's model masses): on Table II's seeds 0-9 it
-    /// changed no outcome and lowered the coverage after the 40 s knock (docs/table2.md).
+    /// with that mass. Off in the paper's loop, on in `recommended()`: on Table II's seeds
+    /// 0-9 it won one trial and changed no coverage by more than 0.01 there, and it tracks
+    /// boxes of 0.5× and 1.5× the model's mass (docs/table2.md).
     pub weight_estimate: bool,
     /// The estimator's θ_S at each sample: the median of the GelSlim readings of this many
     /// seconds before it, cut at a step ([`crate::sensors::ReadingWindow::median_since_step`]),
@@ -234,8 +235,9 @@ impl ClosedLoopOptions {
     /// late pushes that the 2 Hz loop answers too late. The estimator's θ_S is the median
     /// of 0.25 s of GelSlim readings ([`RECOMMENDED_TACTILE_WINDOW_S`]), and the MPC plans
     /// with the scenario's box and pivot until the estimator has pinned the pivot
-    /// ([`GeometryTrust::RECOMMENDED`]). Everything else as the paper; the offline plan is
-    /// unchanged. Chosen from the screens in docs/table2.md.
+    /// ([`GeometryTrust::RECOMMENDED`]); the MPC plans with the object's mass estimated
+    /// from the holding force ([`Self::weight_estimate`]). Everything else as the paper; the
+    /// offline plan is unchanged. Chosen from the screens in docs/table2.md.
     pub fn recommended() -> Self {
         let grasp = crate::plant::PlantConfig::default();
         let m_max = 2.0 * grasp.grasp_mu * grasp.grip_force_n * grasp.pad_mean_radius_m;
@@ -248,6 +250,7 @@ impl ClosedLoopOptions {
             slip_trigger: Some(SlipTrigger::default()),
             estimator_tactile_window_s: RECOMMENDED_TACTILE_WINDOW_S,
             geometry_trust: Some(GeometryTrust::RECOMMENDED),
+            weight_estimate: true,
             ..Self::default()
         }
     }
