@@ -14,7 +14,7 @@ pub use clock::SampleClock;
 pub use encoder::{Encoder, EncoderConfig, EncoderSample};
 pub use faults::{FaultConfig, FaultModel, SampleFault};
 pub use history::SignalHistory;
-pub use reading_window::{median, ReadingWindow};
+pub use reading_window::ReadingWindow;
 pub use tactile::{TactileConfig, TactileSample, TactileSensor};
 
 /// A sensor configuration value that is out of range, named by its field.

@@ -79,7 +79,7 @@ impl ReadingWindow {
 }
 
 /// The median (the mean of the middle two for an even count); `None` when empty.
-pub fn median(values: &mut [f64]) -> Option<f64> {
+fn median(values: &mut [f64]) -> Option<f64> {
     if values.is_empty() {
         return None;
     }

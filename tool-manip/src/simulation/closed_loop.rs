@@ -15,7 +15,7 @@ use crate::mpc::{
     CommandGeometry, MpcController, MpcError, MpcMeasurement, MpcOptions, MpcStatus, ObjectEstimate,
 };
 use crate::plant::{GripperCommand, PlantConfig};
-use crate::scenario::Scenario;
+use crate::scenario::{ObjectSection, Scenario};
 
 use super::controller::{Controller, Sensed, SolveRecord};
 use super::geometry_trust::GeometryTrust;
@@ -418,8 +418,8 @@ pub struct ClosedLoopController {
     tool_gamma_rad: f64,
     /// [`ClosedLoopOptions::contact_offset`].
     contact_offset: bool,
-    /// [`ClosedLoopOptions::geometry_trust`] and the scenario it falls back to.
-    geometry_trust: Option<(GeometryTrust, Scenario)>,
+    /// [`ClosedLoopOptions::geometry_trust`] and the scenario's object it falls back to.
+    geometry_trust: Option<(GeometryTrust, ObjectSection)>,
     /// Half the tip face's width: |d̂| beyond it would put B off the face.
     tip_half_width_m: f64,
     /// [`ClosedLoopOptions::weight_estimate`]'s estimator.
@@ -515,7 +515,7 @@ impl ClosedLoopController {
             next_solve_s: period_s,
             tool_gamma_rad: scenario.tool.gamma_rad,
             contact_offset: options.contact_offset,
-            geometry_trust: options.geometry_trust.map(|t| (t, scenario.clone())),
+            geometry_trust: options.geometry_trust.map(|t| (t, scenario.object.clone())),
             tip_half_width_m: 0.5 * scenario.tool.tip_width_m,
             weight: options
                 .weight_estimate
@@ -715,8 +715,8 @@ impl ClosedLoopController {
         let (size_m, pivot_m) = self
             .geometry_trust
             .as_ref()
-            .map_or((estimate.size_m, estimate.pivot_m), |(t, s)| {
-                t.geometry(s, estimate)
+            .map_or((estimate.size_m, estimate.pivot_m), |(t, o)| {
+                t.geometry(o, estimate)
             });
         let m = MpcMeasurement::from_sensors(
             estimate.theta_o_rad,

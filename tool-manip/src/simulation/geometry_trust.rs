@@ -5,7 +5,7 @@
 //! with the scenario's geometry, blending over to the estimate as its σ falls.
 
 use crate::estimator::Estimate;
-use crate::scenario::Scenario;
+use crate::scenario::ObjectSection;
 
 /// [σ_hi, σ_lo] of p̂_A,x (m): the scenario's geometry at or above σ_hi, the estimate at
 /// or below σ_lo, linear in σ between.
@@ -52,11 +52,11 @@ impl GeometryTrust {
         }
     }
 
-    /// (size, pivot) for the MPC: `scenario`'s blended with `estimate`'s by [`Self::weight`].
-    pub fn geometry(&self, scenario: &Scenario, estimate: &Estimate) -> ([f64; 2], [f64; 2]) {
+    /// (size, pivot) for the MPC: the scenario's `object` blended with `estimate`'s by
+    /// [`Self::weight`].
+    pub fn geometry(&self, o: &ObjectSection, estimate: &Estimate) -> ([f64; 2], [f64; 2]) {
         let w = self.weight(estimate.pivot_x_std_m);
         let blend = |nominal: f64, estimated: f64| nominal + w * (estimated - nominal);
-        let o = &scenario.object;
         (
             [
                 blend(o.width_m, estimate.size_m[0]),

@@ -401,9 +401,13 @@ impl Perception {
             .observe(time_s, report.theta_s_rad, report.grasp_wrench[2])
             .pop()
         {
-            self.last_tactile = Some(s);
-            self.recent_tactile.push(s.time_s, s.theta_s_rad);
+            self.record_tactile(s);
         }
+    }
+
+    fn record_tactile(&mut self, s: TactileSample) {
+        self.last_tactile = Some(s);
+        self.recent_tactile.push(s.time_s, s.theta_s_rad);
     }
 
     /// The readings at t = 0 of the grasp at rest, where the robot found the contact, and
@@ -416,8 +420,7 @@ impl Perception {
         // No grasp moment is known before the plant's first step; it only matters with a
         // compliant gel, whose offset the first step's reading then adds.
         if let Some(s) = self.tactile.observe_at_rest(0.0, theta_s_rad, 0.0) {
-            self.last_tactile = Some(s);
-            self.recent_tactile.push(s.time_s, s.theta_s_rad);
+            self.record_tactile(s);
         }
         self.update(0.0, true_theta_o, false);
     }
