@@ -1,5 +1,5 @@
 //! Finds Debian's Ipopt 3.11 with pkg-config (version and include paths only),
-//! compiles the C++ shim with `cc` and runs bindgen over the C interface and
+//! compiles the C++ shim (and its BLAS kernels) with `cc` and runs bindgen over the C interface and
 //! the shim header.
 
 use std::env;
@@ -12,6 +12,7 @@ const INSTALL_HINT: &str = "install the Debian packages: \
 fn main() {
     println!("cargo:rerun-if-changed=shim/tm_ipopt_shim.h");
     println!("cargo:rerun-if-changed=shim/tm_ipopt_shim.cpp");
+    println!("cargo:rerun-if-changed=shim/tm_blas.cpp");
     println!("cargo:rerun-if-changed=build.rs");
     let include_dirs = probe_ipopt();
     compile_shim(&include_dirs);
@@ -43,8 +44,11 @@ fn compile_shim(include_dirs: &[PathBuf]) {
     build
         .cpp(true)
         .file("shim/tm_ipopt_shim.cpp")
+        .file("shim/tm_blas.cpp")
         .flag_if_supported("-std=c++11")
         .flag_if_supported("-Wno-unused-parameter")
+        // tm_blas.cpp must round like the reference BLAS: no fused multiply-add.
+        .flag_if_supported("-ffp-contract=off")
         // Debian's IpoptConfig needs this to find <cstddef>.
         .define("HAVE_CSTDDEF", None);
     for dir in include_dirs {
@@ -56,7 +60,7 @@ fn compile_shim(include_dirs: &[PathBuf]) {
 fn generate_bindings(include_dirs: &[PathBuf]) {
     let mut builder = bindgen::Builder::default()
         .header("shim/tm_ipopt_shim.h")
-        .allowlist_function("tm_(app|mumps|kkt)_.*")
+        .allowlist_function("tm_(app|mumps|kkt|blas)_.*")
         .allowlist_type("Tm.*")
         .allowlist_type("(Eval_.*_CB|Intermediate_CB|Number|Index|Int|Bool)")
         .allowlist_function("(CreateIpoptProblem|FreeIpoptProblem|IpoptSolve)")

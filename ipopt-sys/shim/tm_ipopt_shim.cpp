@@ -738,6 +738,11 @@ const CpuClockSample& cpu_clock_sample() {
 
 }  // namespace
 
+// tm_blas.cpp's kernels are only reached through libipopt, which the linker
+// does not consult when it picks archive members: this reference keeps that
+// object (and so its interposing definitions) in every binary with the shim.
+extern "C" const void* const tm_blas_link_anchor = reinterpret_cast<const void*>(&tm_blas_kernels);
+
 namespace Ipopt {
 Number CpuTime() { return cpu_clock_sample().user_s; }
 Number SysTime() { return cpu_clock_sample().sys_s; }

@@ -154,6 +154,10 @@ typedef struct TmKktBackend {
  * NULL selects MUMPS, the default. Call under the Ipopt lock. */
 void tm_kkt_use(const TmKktBackend* backend);
 
+/* Which level-1 BLAS kernels serve Ipopt and MUMPS (tm_blas.cpp): the shim's
+ * idamax_/dcopy_/dscal_, or libblas's own under TM_BLAS=reference. */
+const char* tm_blas_kernels(void);
+
 #ifdef __cplusplus
 }
 #endif
