@@ -3,16 +3,34 @@
 //! On Ipopt 3.11 an out-of-range index segfaults or yields a wrong "success",
 //! so every pattern is built through a constructor that checks it.
 
+use std::sync::Arc;
+
 use crate::error::ProblemError;
 
 /// Coordinate pattern of an `rows × cols` matrix: distinct (row, col) pairs.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// Clones share the indices, so a problem can hand out its pattern every
+/// solve for nothing, and comparing two clones does not read them.
+#[derive(Clone, Debug)]
 pub struct Sparsity {
     rows: usize,
     cols: usize,
-    row_idx: Vec<i32>,
-    col_idx: Vec<i32>,
+    indices: Arc<Indices>,
 }
+
+#[derive(Debug, PartialEq, Eq)]
+struct Indices {
+    row: Vec<i32>,
+    col: Vec<i32>,
+}
+
+impl PartialEq for Sparsity {
+    fn eq(&self, other: &Self) -> bool {
+        (self.rows, self.cols) == (other.rows, other.cols)
+            && (Arc::ptr_eq(&self.indices, &other.indices) || self.indices == other.indices)
+    }
+}
+
+impl Eq for Sparsity {}
 
 impl Sparsity {
     /// Pattern of a general (Jacobian) matrix.
@@ -61,11 +79,14 @@ impl Sparsity {
 
     /// An empty pattern (e.g. the Jacobian of a problem with m = 0).
     pub fn empty(rows: usize, cols: usize) -> Self {
+        Self::from_parts(rows, cols, Vec::new(), Vec::new())
+    }
+
+    fn from_parts(rows: usize, cols: usize, row: Vec<i32>, col: Vec<i32>) -> Self {
         Self {
             rows,
             cols,
-            row_idx: Vec::new(),
-            col_idx: Vec::new(),
+            indices: Arc::new(Indices { row, col }),
         }
     }
 
@@ -97,12 +118,12 @@ impl Sparsity {
                 return Err(fail(format!("({r}, {c}) appears twice")));
             }
         }
-        Ok(Self {
+        Ok(Self::from_parts(
             rows,
             cols,
-            row_idx: entries.iter().map(|e| e.0 as i32).collect(),
-            col_idx: entries.iter().map(|e| e.1 as i32).collect(),
-        })
+            entries.iter().map(|e| e.0 as i32).collect(),
+            entries.iter().map(|e| e.1 as i32).collect(),
+        ))
     }
 
     pub fn rows(&self) -> usize {
@@ -113,27 +134,40 @@ impl Sparsity {
     }
     /// Number of structural non-zeros.
     pub fn nnz(&self) -> usize {
-        self.row_idx.len()
+        self.indices.row.len()
     }
     /// The k-th entry as (row, col).
     pub fn entry(&self, k: usize) -> (usize, usize) {
-        (self.row_idx[k] as usize, self.col_idx[k] as usize)
+        (self.indices.row[k] as usize, self.indices.col[k] as usize)
     }
     /// All entries in order.
     pub fn entries(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.nnz()).map(|k| self.entry(k))
     }
     pub(crate) fn row_ptr(&self) -> *const i32 {
-        self.row_idx.as_ptr()
+        self.indices.row.as_ptr()
     }
     pub(crate) fn col_ptr(&self) -> *const i32 {
-        self.col_idx.as_ptr()
+        self.indices.col.as_ptr()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn equality_is_by_contents_whether_or_not_the_indices_are_shared() {
+        let a = Sparsity::new(3, 2, &[(0, 0), (2, 1)]).unwrap();
+        let same = Sparsity::new(3, 2, &[(0, 0), (2, 1)]).unwrap();
+        assert_eq!(a, a.clone());
+        assert_eq!(a, same);
+        assert_ne!(a, Sparsity::new(3, 2, &[(0, 0), (1, 1)]).unwrap());
+        assert_ne!(a, Sparsity::new(3, 2, &[(2, 1), (0, 0)]).unwrap());
+        assert_ne!(a, Sparsity::new(4, 2, &[(0, 0), (2, 1)]).unwrap());
+        assert_eq!(Sparsity::empty(2, 3), Sparsity::empty(2, 3));
+        assert_ne!(Sparsity::empty(2, 3), Sparsity::empty(3, 2));
+    }
 
     #[test]
     fn rejects_out_of_range_duplicates_upper_and_negative() {

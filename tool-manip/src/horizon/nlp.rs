@@ -6,7 +6,7 @@
 
 use ipopt::{EvalError, Nlp, Sparsity};
 
-use crate::mechanics::{KnotModel, NR, NV, ROW_E6, TH_O, U_X, U_Y};
+use crate::mechanics::{KnotModel, KnotTrig, NR, NV, ROW_E6, TH_O, U_X, U_Y};
 
 use super::cost::{CostParts, StageCost};
 use super::layout::{HorizonLayout, RATE_ROWS, RATE_VARS, SLACK_PAIRS};
@@ -35,6 +35,8 @@ pub struct HorizonNlp {
     knot_nnz: usize,
     /// Positions of (θ_O, θ_O), (u_x, u_x), (u_y, u_y) in a knot's Hessian block.
     hess_cost: [usize; 3],
+    /// Each knot's sin/cos, shared by the callbacks at one iterate.
+    trig: Vec<KnotTrig>,
 }
 
 /// What a horizon is made of; [`HorizonNlp::new`] checks that the parts fit together.
@@ -93,6 +95,7 @@ impl HorizonNlp {
             g_l: vec![0.0; layout.num_rows()],
             g_u: vec![0.0; layout.num_rows()],
             x0: vec![0.0; layout.num_variables()],
+            trig: vec![KnotTrig::default(); layout.knots],
         };
         nlp.fill_row_bounds([0.0; 2], 1.0);
         Some(nlp)
@@ -327,7 +330,7 @@ impl Nlp for HorizonNlp {
     fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
         let knots = &x[..NV * self.layout.knots];
         let (knot_rows, rate) = g.split_at_mut(NR * self.layout.knots);
-        self.model.chain_rows(knots, knot_rows);
+        self.model.chain_rows(knots, &mut self.trig, knot_rows);
         rate_rows(self.layout, x, rate);
         Ok(())
     }
@@ -340,7 +343,8 @@ impl Nlp for HorizonNlp {
     ) -> Result<(), EvalError> {
         let n = self.layout.knots;
         let (knot_vals, rate_vals) = values.split_at_mut(self.knot_nnz * n);
-        self.model.chain_jacobian_values(&x[..NV * n], knot_vals);
+        self.model
+            .chain_jacobian_values(&x[..NV * n], &mut self.trig, knot_vals);
         rate_jacobian_values(self.layout, rate_vals);
         Ok(())
     }
@@ -355,9 +359,10 @@ impl Nlp for HorizonNlp {
     ) -> Result<(), EvalError> {
         let n = self.layout.knots;
         let (cost, positions) = (&self.cost, self.hess_cost);
+        let (x, lambda) = (&x[..NV * n], &lambda[..NR * n]);
         // The rate rows are linear and the slacks enter linearly: only the knot blocks.
         self.model
-            .chain_hessian_values(&x[..NV * n], &lambda[..NR * n], values, |k, block| {
+            .chain_hessian_values(x, &mut self.trig, lambda, values, |k, block| {
                 for (p, d) in positions.into_iter().zip(cost.hessian_diagonal(k)) {
                     block[p] += obj_factor * d;
                 }

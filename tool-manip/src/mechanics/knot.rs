@@ -1,6 +1,7 @@
 //! Rows E1-E7, I1-I6, G1 of one knot with their sparse Jacobian and Lagrangian Hessian
 //! (MODEL.md §2.5-2.7, §2.10, Appendix B). Everything here runs inside solver callbacks:
-//! no heap allocation, trigonometry evaluated once per call.
+//! no heap allocation, trigonometry evaluated once per call (once per iterate with a
+//! [`KnotTrig`]).
 
 use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -76,6 +77,27 @@ struct Eval {
     f_n: f64,
 }
 
+/// sin and cos of one knot's angles θ_O, θ_T, θ_G, kept with the angles' bits: Ipopt
+/// evaluates g, its Jacobian and the Hessian at the same iterate, and a chain that keeps one
+/// per knot ([`KnotModel::chain_rows`]) computes the trigonometry once for the three. The
+/// values are those of a fresh `sin_cos`, bit for bit.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct KnotTrig {
+    angles: Option<[u64; 3]>,
+    sin_cos: [(f64, f64); 3],
+}
+
+impl KnotTrig {
+    fn at(&mut self, z: &[f64]) -> [(f64, f64); 3] {
+        let angles = [z[TH_O].to_bits(), z[TH_T].to_bits(), z[TH_G].to_bits()];
+        if self.angles != Some(angles) {
+            self.sin_cos = [z[TH_O].sin_cos(), z[TH_T].sin_cos(), z[TH_G].sin_cos()];
+            self.angles = Some(angles);
+        }
+        self.sin_cos
+    }
+}
+
 impl KnotModel {
     /// Precomputes the constants of `p`. The sparsity drops E6's f_n entry iff s_x == 0 exactly.
     pub fn new(p: &ModelParams) -> Self {
@@ -147,10 +169,8 @@ impl KnotModel {
         (lower, upper)
     }
 
-    fn eval(&self, z: &[f64]) -> Eval {
-        let (s_o, c_o) = z[TH_O].sin_cos();
-        let (s_t, c_t) = z[TH_T].sin_cos();
-        let (s_g, c_g) = z[TH_G].sin_cos();
+    fn eval(&self, z: &[f64], trig: &mut KnotTrig) -> Eval {
+        let [(s_o, c_o), (s_t, c_t), (s_g, c_g)] = trig.at(z);
         // δ = θ_T − θ_O and ε = δ − 3π/4 by angle-difference identities (no extra sin_cos).
         let c_d = c_t * c_o + s_t * s_o;
         let s_d = s_t * c_o - c_t * s_o;
@@ -189,8 +209,13 @@ impl KnotModel {
     /// Row values g(z) of knot `z` (length ≥ [`NV`]) into `out` (length ≥ [`NR`]):
     /// equalities are 0 at a solution, I1-I6 ≤ 0, G1 = δ. Panics on shorter slices.
     pub fn rows(&self, z: &[f64], out: &mut [f64]) {
+        self.rows_with(z, &mut KnotTrig::default(), out);
+    }
+
+    /// [`Self::rows`] with the knot's remembered trigonometry.
+    pub fn rows_with(&self, z: &[f64], trig: &mut KnotTrig, out: &mut [f64]) {
         debug_assert!(z.len() >= NV && out.len() >= NR);
-        let e = self.eval(z);
+        let e = self.eval(z, trig);
         let (f_t, f_n, fb_x, fb_y) = (e.f_t, e.f_n, e.fb_x, e.fb_y);
         let [s_x, s_y] = self.tool_grasp_m;
         let [v_x, v_y] = self.grasp_to_com_m;
@@ -213,8 +238,13 @@ impl KnotModel {
 
     /// Jacobian values in [`Self::jacobian_structure`] order; `out.len()` must equal its length.
     pub fn jacobian_values(&self, z: &[f64], out: &mut [f64]) {
+        self.jacobian_values_with(z, &mut KnotTrig::default(), out);
+    }
+
+    /// [`Self::jacobian_values`] with the knot's remembered trigonometry.
+    pub fn jacobian_values_with(&self, z: &[f64], trig: &mut KnotTrig, out: &mut [f64]) {
         debug_assert_eq!(out.len(), self.jac_structure.len());
-        let full = self.jacobian_full(z);
+        let full = self.jacobian_full(z, trig);
         let kept = full
             .iter()
             .enumerate()
@@ -225,8 +255,8 @@ impl KnotModel {
     }
 
     /// All partials in [`JAC_FULL`] order (Appendix B).
-    fn jacobian_full(&self, z: &[f64]) -> [f64; NNZ_JAC_MAX] {
-        let e = self.eval(z);
+    fn jacobian_full(&self, z: &[f64], trig: &mut KnotTrig) -> [f64; NNZ_JAC_MAX] {
+        let e = self.eval(z, trig);
         let (c_t, s_t, c_g, s_g, c_e, s_e) = (e.c_t, e.s_t, e.c_g, e.s_g, e.c_e, e.s_e);
         let (f_t, f_n) = (e.f_t, e.f_n);
         let [c_x, c_y] = self.object_com_m;
@@ -267,8 +297,19 @@ impl KnotModel {
     /// Σ_i λ_i ∇² row_i in [`HESSIAN_STRUCTURE`] order; overwrites `out` (u diagonal gets 0).
     /// `lambda` has one multiplier per row ([`NR`]); `out` has [`NNZ_HESS`] slots.
     pub fn hessian_values(&self, z: &[f64], lambda: &[f64], out: &mut [f64]) {
+        self.hessian_values_with(z, &mut KnotTrig::default(), lambda, out);
+    }
+
+    /// [`Self::hessian_values`] with the knot's remembered trigonometry.
+    pub fn hessian_values_with(
+        &self,
+        z: &[f64],
+        trig: &mut KnotTrig,
+        lambda: &[f64],
+        out: &mut [f64],
+    ) {
         debug_assert!(z.len() >= NV && lambda.len() >= NR && out.len() >= NNZ_HESS);
-        let e = self.eval(z);
+        let e = self.eval(z, trig);
         let (c_t, s_t, c_g, s_g, c_e, s_e) = (e.c_t, e.s_t, e.c_g, e.s_g, e.c_e, e.s_e);
         let (f_t, f_n) = (e.f_t, e.f_n);
         let [v_x, v_y] = self.grasp_to_com_m;
@@ -400,6 +441,39 @@ mod tests {
             }
             assert_eq!(m.hessian_index(F_N, F_T), None);
             assert_eq!(m.hessian_index(TH_G, TH_T), None);
+        }
+    }
+
+    /// One KnotTrig reused across states (each angle changing alone, then none) gives the
+    /// bits of a fresh evaluation: a stale sine would show as a mismatch here.
+    #[test]
+    fn remembered_trigonometry_gives_the_fresh_bits() {
+        let mut rng = Rng::new(0x7419);
+        let m = KnotModel::new(&ModelParams::p0());
+        let mut trig = KnotTrig::default();
+        let mut z = random_state(&mut rng);
+        let lambda: Vec<f64> = (0..NR).map(|r| 0.3 * r as f64 - 1.1).collect();
+        let nnz = m.jacobian_structure().len();
+        for step in 0..12 {
+            match step % 4 {
+                0 => z[TH_O] += 0.013,
+                1 => z[TH_T] -= 0.007,
+                2 => z[TH_G] += 0.021,
+                _ => z[F_T] += 0.5,
+            }
+            let (mut rows, mut rows_fresh) = ([0.0; NR], [0.0; NR]);
+            m.rows_with(&z, &mut trig, &mut rows);
+            m.rows(&z, &mut rows_fresh);
+            let (mut jac, mut jac_fresh) = (vec![0.0; nnz], vec![0.0; nnz]);
+            m.jacobian_values_with(&z, &mut trig, &mut jac);
+            m.jacobian_values(&z, &mut jac_fresh);
+            let (mut hess, mut hess_fresh) = ([0.0; NNZ_HESS], [0.0; NNZ_HESS]);
+            m.hessian_values_with(&z, &mut trig, &lambda, &mut hess);
+            m.hessian_values(&z, &lambda, &mut hess_fresh);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&rows), bits(&rows_fresh), "rows, step {step}");
+            assert_eq!(bits(&jac), bits(&jac_fresh), "jacobian, step {step}");
+            assert_eq!(bits(&hess), bits(&hess_fresh), "hessian, step {step}");
         }
     }
 

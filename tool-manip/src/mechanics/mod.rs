@@ -24,7 +24,7 @@ pub use checks::{
 pub use geometry::{
     balance_residuals, knot_points, BalanceResiduals, KnotPoints, PAD_LENGTH_M, REFERENCE_POINTS_M,
 };
-pub use knot::KnotModel;
+pub use knot::{KnotModel, KnotTrig};
 pub use rows::{
     RowBound, RowDecl, COST_HESSIAN, HESSIAN_STRUCTURE, NNZ_HESS, NNZ_JAC_MAX, NR, ROWS, ROW_E1,
     ROW_E2, ROW_E3, ROW_E4, ROW_E5, ROW_E6, ROW_E7, ROW_G1, ROW_I1, ROW_I2, ROW_I3, ROW_I4, ROW_I5,
