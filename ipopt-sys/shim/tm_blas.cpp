@@ -5,7 +5,7 @@
  * interpose libblas's for every library of the process (Ipopt, MUMPS,
  * LAPACK), so each must return bit for bit what the reference returns, for
  * every n, increment, NaN and signed zero: ipopt-sys/tests/blas_kernels.rs compares
- * them with the installed libblas. TM_BLAS=reference hands every call to
+ * them with Debian's reference BLAS. TM_BLAS=reference hands every call to
  * the next definition (libblas) instead, for A/B timing. */
 #include <dlfcn.h>
 #include <stddef.h>
@@ -54,12 +54,12 @@ int idamax_strided(int n, const double* x, int incx) {
 }
 
 #ifdef __SSE2__
-/* max |x_i| over 8 lanes; *any_nan set if some x_i is NaN. */
+/* max |x_i| over 4 accumulators of 2 lanes; *any_nan set if some x_i is NaN. */
 double max_abs_sse2(int n, const double* x, int* any_nan) {
   const __m128d mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
   __m128d m0 = _mm_setzero_pd(), m1 = m0, m2 = m0, m3 = m0, nan = m0;
   int i = 0;
-  for (; i + 8 <= n; i += 8) {
+  for (; i <= n - 8; i += 8) {
     const __m128d a0 = _mm_and_pd(_mm_loadu_pd(x + i), mask);
     const __m128d a1 = _mm_and_pd(_mm_loadu_pd(x + i + 2), mask);
     const __m128d a2 = _mm_and_pd(_mm_loadu_pd(x + i + 4), mask);
@@ -88,7 +88,7 @@ int first_abs_equal_sse2(int n, const double* x, double target) {
   const __m128d mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
   const __m128d t = _mm_set1_pd(target);
   int i = 0;
-  for (; i + 4 <= n; i += 4) {
+  for (; i <= n - 4; i += 4) {
     const __m128d e0 = _mm_cmpeq_pd(_mm_and_pd(_mm_loadu_pd(x + i), mask), t);
     const __m128d e1 = _mm_cmpeq_pd(_mm_and_pd(_mm_loadu_pd(x + i + 2), mask), t);
     const int hits = _mm_movemask_pd(e0) | (_mm_movemask_pd(e1) << 2);
@@ -153,7 +153,11 @@ void dcopy_(const int* n, const double* x, const int* incx, double* y, const int
 }
 
 void dscal_(const int* n, const double* alpha, double* x, const int* incx) {
-  if (use_reference()) {
+  // A NaN alpha goes to the reference: where alpha and x_i are both NaN, x86
+  // returns the first operand's, and C leaves the order of a * x[i] to the
+  // compiler (gcc's -O3 vector body and scalar tail differ). With alpha not
+  // NaN only x_i's NaN can reach the product, whatever the order.
+  if (use_reference() || *alpha != *alpha) {
     static const DscalFn next = reinterpret_cast<DscalFn>(next_symbol("dscal_"));
     next(n, alpha, x, incx);
     return;

@@ -738,9 +738,10 @@ const CpuClockSample& cpu_clock_sample() {
 
 }  // namespace
 
-// tm_blas.cpp's kernels are only reached through libipopt, which the linker
-// does not consult when it picks archive members: this reference keeps that
-// object (and so its interposing definitions) in every binary with the shim.
+// tm_blas.cpp's kernels are only reached through libipopt's undefined
+// symbols; whether the linker pulls an archive member for those depends on
+// the link order (GNU ld here does), so this reference keeps that object, and
+// its interposing definitions, in every binary with the shim regardless.
 extern "C" const void* const tm_blas_link_anchor = reinterpret_cast<const void*>(&tm_blas_kernels);
 
 namespace Ipopt {

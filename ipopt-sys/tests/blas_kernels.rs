@@ -1,11 +1,12 @@
 //! The shim's level-1 BLAS kernels (`shim/tm_blas.cpp`) interpose libblas's
 //! for Ipopt and MUMPS, so they must give the installed reference BLAS's
 //! results bit for bit: every length class, increment (negative, zero,
-//! strided), NaN, infinity, signed zero, subnormal and tie. Overlapping
+//! strided), NaN (payloads and signs too), infinity, signed zero, subnormal and
+//! tie. Overlapping
 //! arguments are outside BLAS's contract (the reference's own result then
 //! depends on how gfortran vectorised it), so they are not compared.
 
-use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
 
 type Idamax = unsafe extern "C" fn(*const c_int, *const f64, *const c_int) -> c_int;
 type Dcopy = unsafe extern "C" fn(*const c_int, *const f64, *const c_int, *mut f64, *const c_int);
@@ -22,8 +23,23 @@ extern "C" {
 
 const RTLD_NOW: c_int = 2;
 
-/// libblas's own kernels: `dlsym` on its handle searches that library first,
-/// not this executable.
+/// Debian's reference BLAS itself: `libblas.so.3` is an alternatives link that
+/// may point at OpenBLAS, whose conventions (NaN in `idamax_`) differ.
+fn reference_path() -> String {
+    let debian = format!(
+        "/usr/lib/{}-linux-gnu/blas/libblas.so.3",
+        std::env::consts::ARCH
+    );
+    if std::path::Path::new(&debian).exists() {
+        debian
+    } else {
+        eprintln!("{debian} not found: comparing with libblas.so.3, whatever it is");
+        "libblas.so.3".to_owned()
+    }
+}
+
+/// The reference's own kernels: `dlsym` on its handle searches that library
+/// first, not this executable.
 struct Reference {
     idamax: Idamax,
     dcopy: Dcopy,
@@ -34,14 +50,16 @@ fn reference() -> Reference {
     // SAFETY: dlopen/dlsym with NUL-terminated names; each symbol is the
     // Fortran BLAS routine of the signature it is transmuted to.
     unsafe {
-        let handle = dlopen(c"libblas.so.3".as_ptr(), RTLD_NOW);
+        let path = reference_path();
+        let c_path = CString::new(path.clone()).expect("no NUL in a path");
+        let handle = dlopen(c_path.as_ptr(), RTLD_NOW);
         assert!(
             !handle.is_null(),
-            "libblas.so.3 (Debian's reference BLAS) not loadable"
+            "{path} (the reference BLAS) not loadable"
         );
         let symbol = |name: &CStr| {
             let f = dlsym(handle, name.as_ptr());
-            assert!(!f.is_null(), "libblas.so.3 has no {name:?}");
+            assert!(!f.is_null(), "{path} has no {name:?}");
             f
         };
         Reference {
@@ -209,6 +227,47 @@ fn dscal_scales_like_the_reference() {
                     assert_eq!(bits(&ours), bits(&theirs), "n {n} inc {inc} alpha {alpha}");
                 }
             }
+        }
+    }
+}
+
+/// NaN meets NaN: x86 keeps the first operand's, so the product's operand order
+/// decides the payload and the sign. A quiet, a negative and a payload NaN as α
+/// against x's NaNs, on odd lengths (where a vector body leaves a scalar tail).
+#[test]
+fn dscal_keeps_the_reference_nan_when_alpha_and_x_are_both_nan() {
+    let blas = reference();
+    let nans = [
+        0x7ff8_0000_0000_0000u64,
+        0xfff8_0000_0000_0000,
+        0x7ff8_0000_dead_0001,
+    ];
+    let x_nans = [
+        0xfff8_0000_0000_0000u64,
+        SIGNALLING_NAN,
+        0x7ff8_0000_0000_0bad,
+    ];
+    for n in [1, 2, 3, 5, 9, 17] {
+        for alpha in nans
+            .map(f64::from_bits)
+            .into_iter()
+            .chain([2.5, f64::INFINITY, 0.0])
+        {
+            let x0: Vec<f64> = (0..n as usize)
+                .map(|i| f64::from_bits(x_nans[i % x_nans.len()]))
+                .collect();
+            let (mut ours, mut theirs) = (x0.clone(), x0);
+            // SAFETY: x holds n elements.
+            unsafe {
+                dscal_(&n, &alpha, ours.as_mut_ptr(), &1);
+                (blas.dscal)(&n, &alpha, theirs.as_mut_ptr(), &1);
+            }
+            assert_eq!(
+                bits(&ours),
+                bits(&theirs),
+                "n {n} alpha {:#x}",
+                alpha.to_bits()
+            );
         }
     }
 }

@@ -44,3 +44,37 @@ fn ctrl_c_stops_a_running_solve() {
     assert_eq!(err.stop_reason(), Some(StopReason::StopToken));
     token.reset();
 }
+
+/// Ipopt's BLAS calls reach the shim's kernels (ipopt-sys/shim/tm_blas.cpp), not
+/// libblas's: the process's global lookup of `idamax_`, `dcopy_` and `dscal_` (the
+/// one libipopt's PLT uses) finds the executable's definitions, though this binary
+/// names none of them; `ddot_`, which the shim does not define, stays libblas's.
+#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+#[test]
+fn ipopt_reaches_the_shims_blas_kernels() {
+    use std::ffi::{c_char, c_void, CString};
+    extern "C" {
+        fn dlopen(file: *const c_char, mode: i32) -> *mut c_void;
+        fn dlsym(handle: *mut c_void, name: *const c_char) -> *mut c_void;
+    }
+    const RTLD_NOW: i32 = 2;
+    let default = std::ptr::null_mut(); // RTLD_DEFAULT
+    let sol = Solver::new().unwrap().solve(&mut Hs071::default());
+    assert!(sol.is_ok(), "the solve that loads libipopt and its BLAS");
+    let blas = CString::new("libblas.so.3").unwrap();
+    // SAFETY: dlopen/dlsym with NUL-terminated names; the pointers are only compared.
+    let handle = unsafe { dlopen(blas.as_ptr(), RTLD_NOW) };
+    assert!(!handle.is_null(), "libblas.so.3 is loaded with libipopt");
+    for name in ["idamax_", "dcopy_", "dscal_", "ddot_"] {
+        let c = CString::new(name).unwrap();
+        // SAFETY: as above.
+        let (global, library) = unsafe { (dlsym(default, c.as_ptr()), dlsym(handle, c.as_ptr())) };
+        assert!(!global.is_null() && !library.is_null(), "{name} resolves");
+        let interposed = global != library;
+        assert_eq!(
+            interposed,
+            name != "ddot_",
+            "{name}: the shim's iff it defines it"
+        );
+    }
+}

@@ -9,6 +9,7 @@ use super::{KnotModel, NR, NV};
 impl KnotModel {
     /// Rows of every knot of `x` (knot-major) into `out` (NR per knot).
     pub fn chain_rows(&self, x: &[f64], trig: &mut [KnotTrig], out: &mut [f64]) {
+        assert_eq!(trig.len() * NV, x.len(), "one KnotTrig per knot");
         let knots = x.chunks_exact(NV).zip(trig.iter_mut());
         for ((z, t), g) in knots.zip(out.chunks_exact_mut(NR)) {
             self.rows_with(z, t, g);
@@ -17,6 +18,7 @@ impl KnotModel {
 
     /// Jacobian values of every knot, `jacobian_structure().len()` per knot.
     pub fn chain_jacobian_values(&self, x: &[f64], trig: &mut [KnotTrig], out: &mut [f64]) {
+        assert_eq!(trig.len() * NV, x.len(), "one KnotTrig per knot");
         let nnz = self.jacobian_structure().len();
         let knots = x.chunks_exact(NV).zip(trig.iter_mut());
         for ((z, t), v) in knots.zip(out.chunks_exact_mut(nnz)) {
@@ -34,6 +36,7 @@ impl KnotModel {
         out: &mut [f64],
         mut add_cost: impl FnMut(usize, &mut [f64]),
     ) {
+        assert_eq!(trig.len() * NV, x.len(), "one KnotTrig per knot");
         let per_knot = self.hessian_structure().len();
         let knots = x
             .chunks_exact(NV)
