@@ -294,6 +294,11 @@ pub struct RobustArgs {
     /// 0.1 s while its command was held (an external force on the tool; 0 = off).
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub slip_trigger_encoder_mm: Option<f64>,
+    /// Before the balance angle, trigger when the held gripper moved more than MM
+    /// millimetres over 0.1 s along the tip face's normal, towards the box: the tool–box
+    /// contact unloading, as when a push takes the box away (0 = off).
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub slip_trigger_unload_mm: Option<f64>,
     /// Modelled solve latency: each MPC command takes effect N plant steps (50 ms each) after
     /// the sample it was solved from (default 0: in the step that starts at the sample).
     #[arg(long, value_name = "N")]

@@ -38,6 +38,7 @@ pub fn any(a: &RobustArgs) -> bool {
         || a.slip_trigger_interval_s.is_some()
         || a.slip_trigger_no_estimate
         || a.slip_trigger_encoder_mm.is_some()
+        || a.slip_trigger_unload_mm.is_some()
         || a.command_delay_steps.is_some()
         || a.contact_offset
         || a.weight_estimate
@@ -227,7 +228,8 @@ fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), C
     }
     let given = a.slip_trigger_interval_s.is_some()
         || a.slip_trigger_no_estimate
-        || a.slip_trigger_encoder_mm.is_some();
+        || a.slip_trigger_encoder_mm.is_some()
+        || a.slip_trigger_unload_mm.is_some();
     match o.slip_trigger.as_mut() {
         Some(t) => {
             if let Some(s) = a.slip_trigger_interval_s {
@@ -246,10 +248,20 @@ fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), C
                 }
                 t.encoder_move_m = (mm > 0.0).then_some(mm * 1e-3);
             }
+            if let Some(mm) = a.slip_trigger_unload_mm {
+                if !(mm.is_finite() && mm >= 0.0) {
+                    return Err(invalid(
+                        "--slip-trigger-unload-mm",
+                        mm,
+                        "must be finite and ≥ 0",
+                    ));
+                }
+                t.unload_move_m = (mm > 0.0).then_some(mm * 1e-3);
+            }
         }
         None if given => {
             return Err(CliError::InvalidInput(
-                "--slip-trigger-interval-s, --slip-trigger-no-estimate and --slip-trigger-encoder-mm need the slip trigger (--slip-trigger-deg > 0)".to_owned(),
+                "--slip-trigger-interval-s, --slip-trigger-no-estimate, --slip-trigger-encoder-mm and --slip-trigger-unload-mm need the slip trigger (--slip-trigger-deg > 0)".to_owned(),
             ))
         }
         None => {}

@@ -335,6 +335,51 @@ fn encoder_trigger_reacts_before_the_grasp_slips() {
     assert!(t_early < t_late, "encoder {t_early} s, tactile {t_late} s");
 }
 
+/// The unload trigger (off by default; docs/table2.md) re-plans during a push that takes
+/// the box away from the tool (the 40 s object push of Table II, seed 16: at 40.20 s, two
+/// steps before the contact opens), and not during a knock on the tool (D2 40 s, seed 4),
+/// which moves the gripper back from the box: there every solve of the knock's 0.5 s is at
+/// the same time as without it (it does fire at 40.75 s, as the gripper settles back).
+#[test]
+fn unload_trigger_fires_on_a_push_away_from_the_tool_not_on_a_knock() {
+    let s = Scenario::p0();
+    let p = plan(&s, &PlannerOptions::default()).unwrap();
+    let recommended = ClosedLoopOptions::recommended();
+    let unload = ClosedLoopOptions {
+        slip_trigger: recommended.slip_trigger.map(|t| SlipTrigger {
+            unload_move_m: Some(0.5e-3),
+            ..t
+        }),
+        ..recommended.clone()
+    };
+    let solve_times = |c: &TrialConfig, o: &ClosedLoopOptions| -> Vec<f64> {
+        let r = run_closed_loop(&s, &p, c, o).unwrap();
+        r.rows
+            .iter()
+            .filter(|row| row.ctrl_iterations.is_some() && row.t_s > 40.0)
+            .map(|row| row.t_s - c.plant.step_s)
+            .collect()
+    };
+    let push = tool_manip::experiments::object_push_spec(40.0, 0.95);
+    let mut c = tool_manip::experiments::trial_config(&s, 16, &[push]).unwrap();
+    c.duration_s = Some(40.6);
+    let first_after = |times: &[f64]| times.iter().copied().find(|&t| t > 40.0 + 1e-9);
+    let with = first_after(&solve_times(&c, &unload)).unwrap();
+    let without = first_after(&solve_times(&c, &recommended)).unwrap();
+    assert!(
+        (with - 40.2).abs() < 1e-6,
+        "unload trigger re-planned at {with} s"
+    );
+    assert!(
+        without > 40.45,
+        "without it the first re-plan is at {without} s"
+    );
+
+    let mut c = tool_manip::experiments::d2_knock_trial(&s, 4, 40.0, -1.20).unwrap();
+    c.duration_s = Some(40.6);
+    assert_eq!(solve_times(&c, &unload), solve_times(&c, &recommended));
+}
+
 #[test]
 fn bad_slip_trigger_options_name_the_field() {
     let base = SlipTrigger::default();
@@ -366,6 +411,13 @@ fn bad_slip_trigger_options_name_the_field() {
                 ..base
             },
             "slip_trigger.encoder_move_m",
+        ),
+        (
+            SlipTrigger {
+                unload_move_m: Some(f64::INFINITY),
+                ..base
+            },
+            "slip_trigger.unload_move_m",
         ),
     ] {
         let options = ClosedLoopOptions {

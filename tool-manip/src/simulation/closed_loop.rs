@@ -450,6 +450,9 @@ pub struct ClosedLoopController {
     last_solve: Option<(f64, f64)>,
     /// The last solve's measured θ_O was past the balance angle atan(ŵ/ĥ).
     past_balance: bool,
+    /// The last solve's measured tool angle θ_T (its y_T points from the tip face into
+    /// the box).
+    solved_tool_angle_rad: f64,
     /// Encoder positions (time, x, y) of the last window, for the trigger.
     encoder: VecDeque<(f64, f64, f64)>,
     /// θ_S medians use no reading captured before this (the last trigger's window), so a
@@ -533,6 +536,7 @@ impl ClosedLoopController {
             trigger_pending: false,
             last_solve: None,
             past_balance: false,
+            solved_tool_angle_rad: 0.0,
             encoder: VecDeque::new(),
             theta_s_since_s: f64::NEG_INFINITY,
         })
@@ -574,16 +578,16 @@ impl ClosedLoopController {
         }
     }
 
-    /// How far the gripper moved over the window, if the command was held all along: the
+    /// The gripper's displacement (x, y) over the window, if the command was held all along: the
     /// window must start after the plant step that moved the gripper to the last solve's
     /// command. The gripper's settling after that step (~20 % of the move per step) can
     /// still fire it after a large move (about 15 re-plans in an undisturbed trial, near
     /// the balance angle); waiting one more step for it to settle cost the knocks it is
     /// for (D2 150 s seeds 2-4 lost again: they need the re-plan 0.15 s after the knock).
-    fn held_encoder_move_m(&self, solved_at_s: f64) -> Option<f64> {
+    fn held_encoder_move_m(&self, solved_at_s: f64) -> Option<[f64; 2]> {
         const COMMAND_TAKEN_S: f64 = 0.04;
         let (&(t0, x0, y0), &(_, x1, y1)) = (self.encoder.front()?, self.encoder.back()?);
-        (t0 >= solved_at_s + COMMAND_TAKEN_S).then(|| (x1 - x0).hypot(y1 - y0))
+        (t0 >= solved_at_s + COMMAND_TAKEN_S).then_some([x1 - x0, y1 - y0])
     }
 
     /// Checks the slip trigger against the newest readings; true once it has fired.
@@ -594,10 +598,15 @@ impl ClosedLoopController {
         if self.trigger_pending {
             return true;
         }
-        let encoder_fired = self.past_balance
-            && self
-                .held_encoder_move_m(solved_at)
-                .is_some_and(|m| t.encoder_fires(time_s, m, solved_at));
+        let moved = self.held_encoder_move_m(solved_at);
+        let encoder_fired = moved.is_some_and(|[dx, dy]| {
+            if self.past_balance {
+                t.encoder_fires(time_s, dx.hypot(dy), solved_at)
+            } else {
+                let (sin, cos) = self.solved_tool_angle_rad.sin_cos();
+                t.unload_fires(time_s, -sin * dx + cos * dy, solved_at)
+            }
+        });
         if encoder_fired {
             self.trigger_pending = true;
             return true;
@@ -853,6 +862,7 @@ impl Controller for ClosedLoopController {
                 self.trigger_pending = false;
                 self.last_solve = Some((time_s, m.theta_s_rad));
                 self.past_balance = m.theta_o_rad > m.balance_angle_rad();
+                self.solved_tool_angle_rad = m.theta_t_rad;
                 if let Some(d) = self.steady_deadline.take() {
                     // Validated with the options.
                     let _ = self.mpc.set_deadline(Some(d));

@@ -29,6 +29,13 @@ pub struct SlipTrigger {
     /// where the tool holds the box back and a knock drops it within 0.5 s: before it,
     /// re-planning in the middle of a knock lost Table II trials (D2 40 s seeds 4, 5).
     pub encoder_move_m: Option<f64>,
+    /// Before the balance angle, trigger when the held gripper moves more than this over
+    /// `window_s` along the tip face's normal y_T, towards the box (m; `None` = off): the
+    /// tool–box contact unloading. A push that takes the box away from the tool lets the
+    /// stiffness controller's spring carry the gripper after it (0.3-0.7 mm per 50 ms step
+    /// while the contact force falls); a knock on the tool moves it along the face or
+    /// back, away from the box, which this direction does not count.
+    pub unload_move_m: Option<f64>,
 }
 
 impl Default for SlipTrigger {
@@ -39,6 +46,7 @@ impl Default for SlipTrigger {
             min_interval_s: 0.1,
             refresh_estimate: true,
             encoder_move_m: Some(0.5e-3),
+            unload_move_m: None,
         }
     }
 }
@@ -61,12 +69,14 @@ impl SlipTrigger {
                 format!("{} must be in [1/30, 0.5] s", self.window_s),
             );
         }
-        if let Some(m) = self.encoder_move_m {
-            if !(m.is_finite() && (0.2e-3..=0.02).contains(&m)) {
-                return bad(
-                    "slip_trigger.encoder_move_m",
-                    format!("{m} must be in [0.2e-3, 0.02] m"),
-                );
+        for (field, value) in [
+            ("slip_trigger.encoder_move_m", self.encoder_move_m),
+            ("slip_trigger.unload_move_m", self.unload_move_m),
+        ] {
+            if let Some(m) = value {
+                if !(m.is_finite() && (0.2e-3..=0.02).contains(&m)) {
+                    return bad(field, format!("{m} must be in [0.2e-3, 0.02] m"));
+                }
             }
         }
         let i = self.min_interval_s;
@@ -87,8 +97,14 @@ impl SlipTrigger {
                 m * 1e3
             )
         });
+        let unload = self.unload_move_m.map_or(String::new(), |m| {
+            format!(
+                " or, before the balance angle, the held gripper moves {:.2} mm towards the box",
+                m * 1e3
+            )
+        });
         format!(
-            "re-plan when θ_S moves {:.2}° (median of {:.2} s){encoder}, ≥ {:.2} s apart{}",
+            "re-plan when θ_S moves {:.2}° (median of {:.2} s){encoder}{unload}, ≥ {:.2} s apart{}",
             self.threshold_rad.to_degrees(),
             self.window_s,
             self.min_interval_s,
@@ -105,6 +121,13 @@ impl SlipTrigger {
     pub fn encoder_fires(&self, time_s: f64, moved_m: f64, solved_at_s: f64) -> bool {
         self.interval_passed(time_s, solved_at_s)
             && self.encoder_move_m.is_some_and(|m| moved_m > m)
+    }
+
+    /// Whether the gripper, moving `towards_box_m` along y_T over the window although its
+    /// command was held since the solve at `solved_at_s`, should re-plan at `time_s`.
+    pub fn unload_fires(&self, time_s: f64, towards_box_m: f64, solved_at_s: f64) -> bool {
+        self.interval_passed(time_s, solved_at_s)
+            && self.unload_move_m.is_some_and(|m| towards_box_m > m)
     }
 
     /// Whether θ_S (`recent_rad`, the median of the last window) has moved from the
