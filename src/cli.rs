@@ -144,14 +144,16 @@ pub struct CheckDerivativesArgs {
     pub scenario: ScenarioArgs,
     /// Random perturbations of the initial guess to check besides the guess itself
     /// (deterministic; angles ±0.05 rad, forces ±0.5 N).
-    #[arg(long, value_name = "N", default_value_t = 3)]
-    pub points: usize,
+    #[arg(long, value_name = "N", default_value_t = 3,
+          value_parser = clap::value_parser!(u32).range(0..=100))]
+    pub points: u32,
     /// Horizon (task.knots) of the copy of the scenario that Ipopt's derivative checker runs
     /// on. Its second-order test in Ipopt 3.11 grows faster than cubically with the problem
     /// size (measured: 20 knots 2.5 s, 40 knots 31 s; P0's 160 did not finish in 10 min),
-    /// while every knot has the same rows. The finite-difference checks use the full horizon.
+    /// while every knot has the same rows, so at most 60. The finite-difference checks use
+    /// the full horizon.
     #[arg(long, value_name = "N", default_value_t = 20,
-          value_parser = clap::value_parser!(u32).range(2..))]
+          value_parser = clap::value_parser!(u32).range(2..=60))]
     pub ipopt_knots: u32,
 }
 

@@ -413,8 +413,27 @@ fn bad_directories_and_rows_are_invalid_input_and_write_nothing() {
     std::fs::write(&csv, old.join("\n") + "\n").unwrap();
     assert_invalid(&scratch, "sim", "no column `gripper_x_m`");
 
-    std::fs::write(&csv, text).unwrap();
-    let out = run_in(scratch.path(), &["animate", "sim", "--fps", "0"]);
-    assert_exit(&out, 2);
-    assert!(stderr(&out).contains("--fps"), "{}", stderr(&out));
+    // The last row at t = 1e308 s: 5e306 frames, refused before any is built.
+    let mut rows: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    let last = rows.len() - 1;
+    let mut fields: Vec<&str> = lines[last].split(',').collect();
+    fields[0] = "1e308";
+    rows[last] = fields.join(",");
+    std::fs::write(&csv, rows.join("\n") + "\n").unwrap();
+    assert_invalid(&scratch, "sim", "--speed");
+
+    std::fs::write(&csv, &text).unwrap();
+    for (flag, value) in [("--fps", "0"), ("--speed", "1e-9")] {
+        let out = run_in(scratch.path(), &["animate", "sim", flag, value]);
+        assert_exit(&out, 2);
+        assert!(stderr(&out).contains(flag), "{}", stderr(&out));
+    }
+
+    // A scenario the planner would refuse is refused here too (it used to draw).
+    let json_path = dir.join("summary.json");
+    let json = std::fs::read_to_string(&json_path).unwrap();
+    let mut value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    value["scenario"]["object"]["width_m"] = serde_json::json!(-1.0);
+    std::fs::write(&json_path, value.to_string()).unwrap();
+    assert_invalid(&scratch, "sim", "width_m");
 }

@@ -33,3 +33,15 @@ fn oversized_horizon_is_refused_before_allocating() {
     assert_exit(&out, 2);
     assert!(String::from_utf8_lossy(&out.stderr).contains("task.knots"));
 }
+
+/// Ipopt's checker grows faster than cubically with the horizon: past 60 knots (or 100
+/// perturbed points) the command is refused up front instead of running for hours.
+#[test]
+fn checker_sizes_beyond_their_limits_are_refused() {
+    let dir = Scratch::new("check-derivatives-limits");
+    for (flag, value) in [("--ipopt-knots", "100000"), ("--points", "1000000")] {
+        let out = run_in(dir.path(), &["check-derivatives", flag, value]);
+        assert_exit(&out, 2);
+        assert!(String::from_utf8_lossy(&out.stderr).contains(flag));
+    }
+}

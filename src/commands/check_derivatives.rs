@@ -35,7 +35,7 @@ pub fn run(args: &CheckDerivativesArgs) -> Result<ExitCode, CliError> {
     let scenario = load_scenario(&args.scenario)?;
     check_size(&scenario)?;
     // Both checks run (and print) even when the first fails: each names different problems.
-    let fd_passed = finite_difference_checks(&scenario, args.points)?;
+    let fd_passed = finite_difference_checks(&scenario, args.points as usize)?;
     let ipopt_passed = ipopt_check(&scenario, args.ipopt_knots as usize)?;
     Ok(if fd_passed && ipopt_passed {
         ExitCode::SUCCESS

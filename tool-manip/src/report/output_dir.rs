@@ -7,18 +7,23 @@
 //! complete run: never a torn file, never files of two runs side by side.
 //!
 //! The target is checked when the [`OutputDir`] is created, before any work: it must be absent,
-//! an empty directory, or a previous output (a directory holding `manifest.json`), so that a
-//! mistyped `--out` can never replace a directory of someone else's files.
+//! an empty directory, or a previous output (a directory holding `manifest.json` and only the
+//! files it lists, or [`ADDED_LATER`]), so that a mistyped `--out` can never replace a
+//! directory of someone else's files, nor a file someone put into an earlier output.
 
 use std::fmt;
 use std::fs::{self, File};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The file that marks a directory as a complete output of this tool.
 pub const MANIFEST: &str = "manifest.json";
+
+/// Files `animate` adds to a finished output (its default `--out` is the run's directory);
+/// a new run may replace them with the rest.
+pub const ADDED_LATER: [&str; 2] = ["animation.gif", "animation.html"];
 
 /// Why an output directory cannot be used or written.
 #[derive(Debug)]
@@ -28,6 +33,9 @@ pub enum OutputError {
     NotADirectory(PathBuf),
     /// The target is a non-empty directory without `manifest.json`: not ours to replace.
     NotAnOutput(PathBuf),
+    /// The target is an earlier output that also holds a file its manifest does not list
+    /// (or its manifest cannot be read): someone else's file, not ours to delete.
+    ForeignFile { dir: PathBuf, name: String },
     /// A file system operation failed.
     Io { path: PathBuf, source: io::Error },
 }
@@ -35,7 +43,10 @@ pub enum OutputError {
 impl OutputError {
     /// Whether the error is about the path the user chose (rather than the file system).
     pub fn is_bad_target(&self) -> bool {
-        matches!(self, Self::NotADirectory(_) | Self::NotAnOutput(_))
+        matches!(
+            self,
+            Self::NotADirectory(_) | Self::NotAnOutput(_) | Self::ForeignFile { .. }
+        )
     }
 
     fn io(path: &Path, source: io::Error) -> Self {
@@ -57,6 +68,12 @@ impl fmt::Display for OutputError {
                 "output directory {} is not empty and holds no {MANIFEST} of an earlier run: \
                  refusing to replace it (choose another directory or remove it)",
                 p.display()
+            ),
+            Self::ForeignFile { dir, name } => write!(
+                f,
+                "output directory {} holds {name}, which its {MANIFEST} does not list: \
+                 refusing to replace it (move the file, or choose another directory)",
+                dir.display()
             ),
             Self::Io { path, source } => write!(f, "cannot write {}: {source}", path.display()),
         }
@@ -228,11 +245,46 @@ fn check_target(target: &Path) -> Result<(), OutputError> {
         return Err(OutputError::NotADirectory(target.to_owned()));
     }
     if target.join(MANIFEST).is_file() {
-        return Ok(());
+        return check_listed(target);
     }
     let mut entries = fs::read_dir(target).map_err(|e| OutputError::io(target, e))?;
     if entries.next().is_some() {
         return Err(OutputError::NotAnOutput(target.to_owned()));
+    }
+    Ok(())
+}
+
+/// The files of an earlier output's manifest (their first path component).
+#[derive(Deserialize)]
+struct ListedFiles {
+    files: Vec<String>,
+}
+
+/// Every entry of the earlier output `target` is its manifest, a file the manifest lists or
+/// one of [`ADDED_LATER`] (with the hidden temporary files of an interrupted `animate`).
+fn check_listed(target: &Path) -> Result<(), OutputError> {
+    let foreign = |name: &str| OutputError::ForeignFile {
+        dir: target.to_owned(),
+        name: name.to_owned(),
+    };
+    let text = fs::read_to_string(target.join(MANIFEST)).map_err(|_| foreign(MANIFEST))?;
+    let listed: ListedFiles = serde_json::from_str(&text).map_err(|_| foreign(MANIFEST))?;
+    let ours = |name: &str| {
+        name == MANIFEST
+            || ADDED_LATER
+                .iter()
+                .any(|a| name == *a || (name.starts_with(&format!(".{a}.tmp-"))))
+            || listed
+                .files
+                .iter()
+                .any(|f| Path::new(f).components().next() == Path::new(name).components().next())
+    };
+    for entry in fs::read_dir(target).map_err(|e| OutputError::io(target, e))? {
+        let entry = entry.map_err(|e| OutputError::io(target, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !ours(&name) {
+            return Err(foreign(&name));
+        }
     }
     Ok(())
 }
@@ -350,6 +402,30 @@ mod tests {
             fs::read_to_string(foreign.join("notes.txt")).unwrap(),
             "mine"
         );
+        // An earlier output with a file its manifest does not list is refused too, and the
+        // file kept; the animation `animate` adds to an output is replaced with it.
+        let earlier = root.join("earlier");
+        let mut out = OutputDir::create(&earlier).unwrap();
+        out.write("a.txt", b"run").unwrap();
+        out.commit("r").unwrap();
+        for name in ADDED_LATER {
+            fs::write(earlier.join(name), "replay").unwrap();
+        }
+        OutputDir::create(&earlier).unwrap();
+        fs::write(earlier.join("notes.txt"), "mine").unwrap();
+        let e = OutputDir::create(&earlier).unwrap_err();
+        assert!(
+            e.is_bad_target() && e.to_string().contains("notes.txt"),
+            "{e}"
+        );
+        assert_eq!(
+            fs::read_to_string(earlier.join("notes.txt")).unwrap(),
+            "mine"
+        );
+        fs::remove_file(earlier.join("notes.txt")).unwrap();
+        fs::write(earlier.join(MANIFEST), "not json").unwrap();
+        let e = OutputDir::create(&earlier).unwrap_err();
+        assert!(e.to_string().contains(MANIFEST), "{e}");
         // An empty directory is fine.
         let empty = root.join("empty");
         fs::create_dir(&empty).unwrap();

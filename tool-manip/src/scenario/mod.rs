@@ -45,6 +45,9 @@ pub use validate::{MAX_KNOTS, MAX_PLAN_DURATION_S};
 
 use input::ScenarioInput;
 
+/// Largest scenario file [`Scenario::from_file`] reads (1 MiB).
+pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
+
 /// A fully resolved scenario: every value explicit, SI units.
 ///
 /// Equality compares the values only, not where the goal came from.
@@ -91,12 +94,28 @@ impl Scenario {
         Self::parse(text, None)
     }
 
-    /// Reads and parses a scenario file; errors carry the path.
+    /// Reads and parses a scenario file; errors carry the path. A file above
+    /// [`MAX_SCENARIO_BYTES`] is refused without reading the rest (`/dev/zero` would
+    /// otherwise fill the memory).
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        use std::io::Read;
+        let io = |source| ScenarioError::Io {
             path: path.to_owned(),
             source,
-        })?;
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        file.take(MAX_SCENARIO_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_SCENARIO_BYTES {
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("larger than {MAX_SCENARIO_BYTES} bytes; a scenario is a few hundred"),
+            )));
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
         Self::parse(&text, Some(path))
     }
 

@@ -228,6 +228,25 @@ fn from_file_reports_path() {
     let missing = dir.join("missing.toml");
     let err = Scenario::from_file(&missing).unwrap_err();
     assert!(matches!(err, ScenarioError::Io { .. }) && err.to_string().contains("missing.toml"));
+    // Too long (a comment past the cap), and an endless stream: refused, not read whole.
+    let long = dir.join("long.toml");
+    std::fs::write(&long, "#".repeat(super::MAX_SCENARIO_BYTES as usize + 1)).unwrap();
+    let text = Scenario::from_file(&long).unwrap_err().to_string();
+    assert!(
+        text.contains("long.toml") && text.contains("larger than"),
+        "{text}"
+    );
+    let text = Scenario::from_file(Path::new("/dev/zero"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        text.contains("/dev/zero") && text.contains("larger than"),
+        "{text}"
+    );
+    let not_utf8 = dir.join("latin1.toml");
+    std::fs::write(&not_utf8, b"# caf\xe9\n").unwrap();
+    let err = Scenario::from_file(&not_utf8).unwrap_err();
+    assert!(err.to_string().contains("latin1.toml"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -21,6 +21,7 @@ pub mod scene;
 pub mod shapes;
 pub mod trace;
 
+use super::output_dir::ADDED_LATER;
 use std::path::{Path, PathBuf};
 
 pub use error::AnimationError;
@@ -31,9 +32,10 @@ pub use scene::{Animation, AnimationOptions, Frame};
 pub use shapes::{Color, Shape, PALETTE};
 pub use trace::{EstimatedBox, Sample, Trace, TraceKind};
 
-/// File names written by [`render_dir`].
-pub const GIF_NAME: &str = "animation.gif";
-pub const HTML_NAME: &str = "animation.html";
+/// File names written by [`render_dir`] (an output directory may hold them besides its
+/// manifest's files).
+pub const GIF_NAME: &str = ADDED_LATER[0];
+pub const HTML_NAME: &str = ADDED_LATER[1];
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AnimationFiles {

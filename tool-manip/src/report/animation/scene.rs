@@ -194,6 +194,7 @@ impl Animation {
         };
         animation.background = animation.background_shapes(trace, floor_y);
         let step = options.speed / options.fps;
+        check_frame_count(trace.end_s() - trace.start_s(), options)?;
         animation.frames = frame_times(trace.start_s(), trace.end_s(), step)
             .into_iter()
             .map(|t| Frame {
@@ -529,6 +530,26 @@ fn segments(trace: &Trace, tl: &Timeline, f: fn(&Sample) -> f64) -> Vec<Vec<Px>>
     out
 }
 
+/// Most frames a replay may have: 10⁴ frames are 1000 s of playback at 10 fps, and each
+/// frame is kept in memory until the GIF is written.
+pub const MAX_FRAMES: f64 = 1e4;
+
+/// Refuses a replay whose frame count (span × fps / speed) is above [`MAX_FRAMES`], before
+/// any frame is built: a tiny `--speed` or a trace spanning 1e308 s would exhaust memory.
+fn check_frame_count(span_s: f64, options: &AnimationOptions) -> Result<(), AnimationError> {
+    let frames = span_s * options.fps / options.speed;
+    if frames.is_finite() && frames <= MAX_FRAMES {
+        return Ok(());
+    }
+    Err(AnimationError::Option {
+        name: "--speed",
+        reason: format!(
+            "{} s of replay at --speed {} and --fps {} is {frames:.3e} frames, above {MAX_FRAMES}; raise --speed",
+            span_s, options.speed, options.fps
+        ),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -615,6 +636,14 @@ mod tests {
                     ..Default::default()
                 },
                 "--width",
+            ),
+            // 200 s at 1e-9 s per second of playback: 2e12 frames, refused before any.
+            (
+                AnimationOptions {
+                    speed: 1e-9,
+                    ..Default::default()
+                },
+                "--speed",
             ),
         ] {
             let e = Animation::build(&trace, &options).err().unwrap();

@@ -111,8 +111,13 @@ fn scenario_of(path: &Path, json: &serde_json::Value) -> Result<Scenario, Animat
     let value = json
         .get("scenario")
         .ok_or_else(|| AnimationError::invalid(path, None, "no `scenario` record".into()))?;
-    serde_json::from_value(value.clone())
-        .map_err(|e| AnimationError::invalid(path, None, format!("scenario: {e}")))
+    let scenario: Scenario = serde_json::from_value(value.clone())
+        .map_err(|e| AnimationError::invalid(path, None, format!("scenario: {e}")))?;
+    // The same checks as a scenario the planner reads: a negative width would draw.
+    scenario
+        .validate()
+        .map_err(|e| AnimationError::invalid(path, None, format!("scenario: {e}")))?;
+    Ok(scenario)
 }
 
 const SIM_COLUMNS: [&str; 28] = [
