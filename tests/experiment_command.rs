@@ -104,6 +104,11 @@ fn table2_robustification_flags_are_checked_before_running() {
     let scratch = Scratch::new("table2-bad");
     for (args, needle) in [
         (vec!["--cells", "d3-7"], "--cells"),
+        // The rows write the knock to 0.01 N: a finer one would be rounded, not used.
+        (vec!["--d2-knock-n=1.234"], "--d2-knock-n"),
+        (vec!["--d2-knock-n=0.001"], "--d2-knock-n"),
+        (vec!["--d2-knock-n=1e308"], "--d2-knock-n"),
+        (vec!["--d2-knock-n=nan"], "--d2-knock-n"),
         (vec!["--controllers", "closed-loop,closed-loop"], "twice"),
         // The flags change the closed-loop column only: without it they are refused.
         (

@@ -166,3 +166,32 @@ fn plant_set_changes_the_plant_not_the_model() {
     assert_eq!(s["scenario"]["object"]["mass_kg"], 0.3, "{s}");
     assert!(s["summary"]["controller_object_mass_ratio"].is_f64(), "{s}");
 }
+
+/// ±10 % on a value at the edge of its range can leave it (floor.mu = 2.0 → 2.016 with seed 2):
+/// the error names --randomize and the key, not a --plant-set that was never given.
+#[test]
+fn a_randomised_plant_out_of_range_names_the_randomisation() {
+    let scratch = Scratch::new("simulate-randomize-range");
+    let out = run_in(
+        scratch.path(),
+        &[
+            "simulate",
+            "--set",
+            "floor.mu=2.0",
+            "--randomize",
+            "--seed",
+            "2",
+            "--duration",
+            "1",
+            "--out",
+            "sim",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("floor.mu") && err.contains("--randomize"),
+        "{err}"
+    );
+    assert!(!err.contains("--plant-set"), "{err}");
+}

@@ -75,6 +75,12 @@ pub fn run(args: &CatalogArgs) -> Result<ExitCode, CliError> {
 pub fn merge(args: &MergeArgs, mut out: OutputDir) -> Result<ExitCode, CliError> {
     let (first, records) = journaled::read_shards::<CatalogRow>(&args.inputs)?;
     let total = first.config["combinations"].as_array().map_or(0, Vec::len);
+    if let Some((&job, _)) = records.range(total..).next() {
+        return Err(CliError::InvalidInput(format!(
+            "an outcome for job {job}, but the catalogue has jobs 0..{total} only: a journal of \
+             another run"
+        )));
+    }
     if let Some(missing) = (0..total).find(|i| !records.contains_key(i)) {
         return Err(CliError::InvalidInput(format!(
             "{} of {total} combinations have no outcome (the first is job {missing}): a shard \

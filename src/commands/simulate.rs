@@ -69,6 +69,15 @@ fn trial_config(
         let r = randomized(scenario, args.seed);
         config.plant = r.config(&config.plant);
         config.plant_scenario = r.scenario;
+        // ±10 % can take a value at the edge of its range out of it (floor.mu = 2 → 2.016).
+        config.plant_scenario.validate().map_err(|e| {
+            CliError::InvalidInput(format!(
+                "--randomize --seed {}: the randomised plant (μ_A, μ_B, m_O, m_T and the grip \
+                 force ±10 %) is out of range: {e}; keep the scenario's value 10 % inside its \
+                 range",
+                args.seed
+            ))
+        })?;
     }
     config
         .plant_scenario

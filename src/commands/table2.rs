@@ -73,6 +73,24 @@ pub fn run(args: &Table2Args) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// `--d2-knock-n`: non-zero, at most the largest pulse in size, and in 0.01 N steps (the
+/// rows' disturbance spec writes it to 0.01 N; a finer value would be rounded silently).
+fn check_knock_n(force_n: f64) -> Result<(), CliError> {
+    use tool_manip::simulation::MAX_PULSE_N;
+    let hundredths = force_n * 100.0;
+    let ok = force_n.is_finite()
+        && force_n != 0.0
+        && force_n.abs() <= MAX_PULSE_N
+        && (hundredths - hundredths.round()).abs() < 1e-6;
+    if ok {
+        return Ok(());
+    }
+    Err(CliError::InvalidInput(format!(
+        "--d2-knock-n {force_n}: must be non-zero, at most {MAX_PULSE_N} N in size and a \
+         multiple of 0.01 N"
+    )))
+}
+
 /// The configuration of the flags (the Disturbance 2 knocks still to be set).
 fn config(args: &Table2Args) -> Result<Table2Config, CliError> {
     let controllers = table2_controllers(args)?;
@@ -82,11 +100,9 @@ fn config(args: &Table2Args) -> Result<Table2Config, CliError> {
         super::robust::check_scenario(o, &scenario)?;
     }
     let d2 = match args.d2_knock_n {
-        Some(f) if f.is_finite() => [f, f],
         Some(f) => {
-            return Err(CliError::InvalidInput(format!(
-                "--d2-knock-n {f}: must be finite"
-            )))
+            check_knock_n(f)?;
+            [f, f]
         }
         // A stand-in inside the limits until the calibration has run.
         None => [-1.0, -1.0],

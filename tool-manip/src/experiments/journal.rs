@@ -180,6 +180,7 @@ pub fn read_journal<R: DeserializeOwned>(path: &Path) -> Result<JournalContents<
     let mut reader = BufReader::new(file);
     let mut header = None;
     let mut records = BTreeMap::new();
+    let mut first_lines: BTreeMap<usize, (usize, String)> = BTreeMap::new();
     let mut valid_len = 0u64;
     let mut line = String::new();
     for number in 1.. {
@@ -196,11 +197,30 @@ pub fn read_journal<R: DeserializeOwned>(path: &Path) -> Result<JournalContents<
         if header.is_none() {
             let h: JournalHeader =
                 serde_json::from_str(&line).map_err(|e| corrupt(format!("not a header: {e}")))?;
+            let [index, count] = h.shard;
+            if index >= count {
+                return Err(corrupt(format!(
+                    "shard [{index}, {count}] is not one of {count} shards"
+                )));
+            }
             header = Some(h);
         } else {
             let e: Entry<R> =
                 serde_json::from_str(&line).map_err(|e| corrupt(format!("not a record: {e}")))?;
-            records.entry(e.job).or_insert(e.record);
+            match first_lines.get(&e.job) {
+                None => {
+                    first_lines.insert(e.job, (number, line.clone()));
+                    records.insert(e.job, e.record);
+                }
+                // The same job twice is harmless only with the same outcome.
+                Some((first, text)) if record_value(text) != record_value(&line) => {
+                    return Err(corrupt(format!(
+                        "job {} again, with another record than on line {first}",
+                        e.job
+                    )));
+                }
+                Some(_) => {}
+            }
         }
         valid_len += n as u64;
     }
@@ -214,6 +234,13 @@ pub fn read_journal<R: DeserializeOwned>(path: &Path) -> Result<JournalContents<
         records,
         valid_len,
     })
+}
+
+/// The record of a journal line as JSON (`None` if it has none), to compare two lines.
+fn record_value(line: &str) -> Option<Value> {
+    serde_json::from_str::<Entry<Value>>(line)
+        .ok()
+        .map(|e| e.record)
 }
 
 /// An open journal that finished jobs are appended to, from any thread.
@@ -333,6 +360,38 @@ mod tests {
             "never overwritten"
         );
         let _ = std::fs::remove_file(&path);
+    }
+
+    /// A job recorded twice is harmless with the same record and an error with another
+    /// (the first used to win silently); a header's shard must be one of its count.
+    #[test]
+    fn a_job_twice_with_two_records_and_an_impossible_shard_are_corrupt() {
+        let path = scratch("twice");
+        let header = JournalHeader::new("t", json!({"trials": 2}), [0, 1]);
+        let j = Journal::create(&path, &header).unwrap();
+        j.append(1, &1.5f64).unwrap();
+        j.append(1, &1.5f64).unwrap();
+        drop(j);
+        let c: JournalContents<f64> = read_journal(&path).unwrap();
+        assert_eq!(c.records.into_iter().collect::<Vec<_>>(), [(1, 1.5)]);
+        Journal::resume::<f64>(&path, &header)
+            .unwrap()
+            .0
+            .append(1, &2.5f64)
+            .unwrap();
+        let e = read_journal::<f64>(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("line 4") && e.contains("job 1") && e.contains("line 2"),
+            "{e}"
+        );
+        let _ = std::fs::remove_file(&path);
+        for shard in [[5, 2], [0, 0]] {
+            let header = JournalHeader::new("t", json!({"trials": 2}), shard);
+            Journal::create(&path, &header).unwrap();
+            let e = read_journal::<f64>(&path).unwrap_err().to_string();
+            assert!(e.contains("shard"), "{e}");
+            let _ = std::fs::remove_file(&path);
+        }
     }
 
     #[test]

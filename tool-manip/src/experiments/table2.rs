@@ -188,6 +188,10 @@ pub enum Table2Error {
     Disturbance(crate::simulation::DisturbanceError),
     /// A plant override is malformed, unknown or out of range (the key is named).
     PlantSet(PlantSetError),
+    /// The plant randomised from `seed` (±10 %) leaves a key's range (the key is named).
+    Randomized { seed: u64, error: PlantSetError },
+    /// An outcome for a job the table does not have (0..total).
+    UnknownJob { job: usize, total: usize },
     /// Jobs without an outcome (merging incomplete shards).
     Missing {
         missing: usize,
@@ -208,6 +212,17 @@ impl fmt::Display for Table2Error {
             Self::UnknownCell(i) => write!(f, "row {i} does not exist (0..{})", CELL_NAMES.len()),
             Self::Disturbance(e) => write!(f, "{e}"),
             Self::PlantSet(e) => write!(f, "--plant-set: {e}"),
+            Self::Randomized { seed, error } => write!(
+                f,
+                "the plant randomised from seed {seed} (μ_A, μ_B, m_O, m_T and the grip force \
+                 ±10 %) is out of range: {error}; keep the scenario's value 10 % inside its \
+                 range"
+            ),
+            Self::UnknownJob { job, total } => write!(
+                f,
+                "an outcome for job {job}, but the table has jobs 0..{total} only: a journal of \
+                 another table"
+            ),
             Self::Missing {
                 missing,
                 total,
@@ -225,7 +240,7 @@ impl std::error::Error for Table2Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             Self::Disturbance(e) => Some(e),
-            Self::PlantSet(e) => Some(e.0.as_ref()),
+            Self::PlantSet(e) | Self::Randomized { error: e, .. } => Some(e.0.as_ref()),
             _ => None,
         }
     }
@@ -276,16 +291,27 @@ impl Table2Config {
         if self.controllers.is_empty() {
             return Err(Table2Error::Empty("controllers"));
         }
-        if trial_seeds(self.base_seed, self.trials).is_err() {
+        let Ok(seeds) = trial_seeds(self.base_seed, self.trials) else {
             return Err(Table2Error::SeedOverflow {
                 base_seed: self.base_seed,
                 trials: self.trials,
             });
-        }
+        };
         let mut plant = self.scenario.clone();
         plant
             .apply_overrides(&self.plant_set)
             .map_err(|e| Table2Error::PlantSet(PlantSetError(Arc::new(e))))?;
+        // ±10 % can take a value at the edge of its range out of it (floor.mu = 2 → 2.016):
+        // say so before any trial runs, for the first seed it happens to.
+        for seed in seeds {
+            randomized(&self.scenario, seed)
+                .scenario
+                .apply_overrides(&self.plant_set)
+                .map_err(|e| Table2Error::Randomized {
+                    seed,
+                    error: PlantSetError(Arc::new(e)),
+                })?;
+        }
         let all = cells(self.d2_knock_n);
         for &i in &self.cells {
             let cell = all.get(i).ok_or(Table2Error::UnknownCell(i))?;
@@ -478,6 +504,9 @@ pub fn assemble_table2(
     outcomes: &BTreeMap<usize, TrialOutcome>,
 ) -> Result<Table2, Table2Error> {
     let total = header.job_count();
+    if let Some((&job, _)) = outcomes.range(total..).next() {
+        return Err(Table2Error::UnknownJob { job, total });
+    }
     let missing: Vec<usize> = (0..total).filter(|i| !outcomes.contains_key(i)).collect();
     if let Some(&first) = missing.first() {
         return Err(Table2Error::Missing {
@@ -629,4 +658,55 @@ fn markdown_rows(t: &Table2, cell: impl Fn(&CellResult) -> String) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ±10 % takes floor.mu = 2.0 (the top of its range) to 2.016 for seed 2: refused before
+    /// any trial, naming the seed and the key; the randomised plant of seeds 0 and 1 is fine.
+    #[test]
+    fn a_randomised_plant_out_of_range_and_an_unknown_job_are_refused() {
+        let mut scenario = Scenario::p0();
+        scenario.floor.mu = 2.0;
+        let config = |trials| Table2Config {
+            scenario: scenario.clone(),
+            trials,
+            base_seed: 0,
+            d2_knock_n: [-1.2, -1.1],
+            workers: 1,
+            controllers: vec![Table2Controller::of(ControllerKind::OpenLoop)],
+            cells: vec![5],
+            plant_set: Vec::new(),
+        };
+        assert_eq!(config(2).validate(), Ok(()));
+        let e = config(3).validate().unwrap_err();
+        assert!(matches!(e, Table2Error::Randomized { seed: 2, .. }), "{e}");
+        assert!(e.to_string().contains("floor.mu"), "{e}");
+
+        // Merging: an outcome for a job the table does not have is refused by number.
+        let header = config(2).header();
+        let outcome = |seed| TrialOutcome {
+            seed,
+            success: true,
+            failure: None,
+            failure_time_s: None,
+            final_theta_o_deg: 60.0,
+            estimator_band_coverage: 1.0,
+            error: None,
+        };
+        let mut outcomes: BTreeMap<usize, TrialOutcome> =
+            (0..2).map(|j| (j, outcome(j as u64))).collect();
+        assert!(assemble_table2(&header, &outcomes).is_ok());
+        outcomes.insert(999_999_999_999, outcome(7));
+        let e = assemble_table2(&header, &outcomes).unwrap_err();
+        assert_eq!(
+            e,
+            Table2Error::UnknownJob {
+                job: 999_999_999_999,
+                total: 2
+            }
+        );
+    }
 }
