@@ -144,7 +144,7 @@ pub struct CheckDerivativesArgs {
     pub scenario: ScenarioArgs,
     /// Random perturbations of the initial guess to check besides the guess itself
     /// (deterministic; angles ±0.05 rad, forces ±0.5 N).
-    #[arg(long, value_name = "N", default_value_t = 3,
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 3,
           value_parser = clap::value_parser!(u32).range(0..=100))]
     pub points: u32,
     /// Horizon (task.knots) of the copy of the scenario that Ipopt's derivative checker runs
@@ -152,7 +152,7 @@ pub struct CheckDerivativesArgs {
     /// size (measured: 20 knots 2.5 s, 40 knots 31 s; P0's 160 did not finish in 10 min),
     /// while every knot has the same rows, so at most 60. The finite-difference checks use
     /// the full horizon.
-    #[arg(long, value_name = "N", default_value_t = 20,
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 20,
           value_parser = clap::value_parser!(u32).range(2..=60))]
     pub ipopt_knots: u32,
 }
@@ -168,7 +168,12 @@ pub struct SimulateArgs {
     #[arg(long = "disturbance", value_name = "SPEC")]
     pub disturbances: Vec<String>,
     /// Seed of the sensor noise and faults (and of --randomize).
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "S",
+        default_value_t = 0
+    )]
     pub seed: u64,
     /// Scale μ_A, μ_B, m_O, m_T and the grip force by ±10 % from the seed (MODEL.md §3.6);
     /// the controller keeps the nominal scenario.
@@ -177,19 +182,29 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub plant: PlantSetArgs,
     /// Probability that a GelSlim sample is missing.
-    #[arg(long, value_name = "P", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "P",
+        default_value_t = 0.0
+    )]
     pub tactile_dropout: f64,
     /// Probability that a GelSlim sample is NaN.
-    #[arg(long, value_name = "P", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "P",
+        default_value_t = 0.0
+    )]
     pub tactile_nan: f64,
     /// Simulated time in seconds (default: the plan's duration).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     pub duration: Option<f64>,
     /// A wall-clock budget of each MPC solve in ms, for real-time use (default: none).
     /// Without it the budget is simulated (60 iterations a warm step, 200 the first), so the
     /// outcome is the same on any machine; with it, a late solve falls back to the previous
     /// solution and the outcome depends on the machine's speed and load.
-    #[arg(long, value_name = "MS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "MS")]
     pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
@@ -242,7 +257,7 @@ pub struct RobustArgs {
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub estimator_rate_hz: Option<f64>,
     /// MPC horizon N in knots (default 160).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     pub mpc_horizon_knots: Option<usize>,
     /// Friction margin Δμ at B: the MPC plans |f_t| ≤ (μ_B − Δμ) f_n (default 0).
     #[arg(long, value_name = "DMU", allow_negative_numbers = true)]
@@ -274,7 +289,7 @@ pub struct RobustArgs {
     #[arg(long, value_name = "F", allow_negative_numbers = true)]
     pub transient_slow_scale: Option<f64>,
     /// How many MPC steps after a transient are slowed (default 0).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     pub transient_slow_steps: Option<usize>,
     /// While gated, press the held gripper pose this many millimetres along the tool axis
     /// towards the tip (0 ≤ mm ≤ 20, default 0 = just hold).
@@ -303,7 +318,7 @@ pub struct RobustArgs {
     pub slip_trigger_unload_mm: Option<f64>,
     /// Modelled solve latency: each MPC command takes effect N plant steps (50 ms each) after
     /// the sample it was solved from (default 0: in the step that starts at the sample).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     pub command_delay_steps: Option<usize>,
     /// After a contact event, estimate where B touches the tip face and plan with it
     /// (the estimator's fourth shared unknown and the MPC's offset parameter).
@@ -389,18 +404,24 @@ pub struct MergeArgs {
 #[derive(Debug, Args)]
 pub struct Table2Args {
     /// Trials per cell (the paper: 5).
-    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     pub trials: u32,
     /// Seed of the first trial (trial k uses seed + k).
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "S",
+        default_value_t = 0
+    )]
     pub seed: u64,
     /// Peak force of the Disturbance 2 knock on the tool at both times (N, along −x_T when
     /// negative); default: calibrated per time by the sweep of `experiment calibrate-d2`.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub d2_knock_n: Option<f64>,
     /// Worker threads (the plant runs in parallel; Ipopt solves are serialised).
-    #[arg(long, value_name = "N", default_value_t = 2)]
-    pub workers: usize,
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 2,
+          value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub workers: u32,
     /// Controllers (columns), comma-separated: open-loop, paper, closed-loop (default: all
     /// three).
     #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
@@ -414,7 +435,7 @@ pub struct Table2Args {
     /// Without it the budget is simulated (60 iterations a warm step, 200 the first), so the
     /// outcome is the same on any machine; with it, a late solve falls back to the previous
     /// solution and the outcome depends on the machine's speed and load.
-    #[arg(long, value_name = "MS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "MS")]
     pub mpc_deadline_ms: Option<u64>,
     #[command(flatten)]
     pub robust: RobustArgs,
@@ -431,14 +452,20 @@ pub struct Table2Args {
 #[derive(Debug, Args)]
 pub struct FiguresArgs {
     /// Trials per condition.
-    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     pub trials: u32,
     /// Seed of the first trial.
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "S",
+        default_value_t = 0
+    )]
     pub seed: u64,
     /// Worker threads.
-    #[arg(long, value_name = "N", default_value_t = 2)]
-    pub workers: usize,
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 2,
+          value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub workers: u32,
     /// Continue the interrupted run whose journal is OUT.journal.jsonl (same flags).
     #[arg(long)]
     pub resume: bool,
@@ -451,7 +478,12 @@ pub struct FiguresArgs {
 #[derive(Debug, Args)]
 pub struct CalibrateArgs {
     /// Time of the knock (s).
-    #[arg(long, value_name = "SECONDS", default_value_t = 40.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "SECONDS",
+        default_value_t = 40.0
+    )]
     pub at: f64,
 }
 
@@ -464,17 +496,37 @@ pub struct AnimateArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Frames per second of playback (the GIF's frame rate; at most 100).
-    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 10.0
+    )]
     pub fps: f64,
     /// Simulated seconds per second of playback: a frame every SPEED/FPS simulated seconds
     /// (default: a frame every 2 s, a 200 s trial in 10 s and 101 frames).
-    #[arg(long, value_name = "X", default_value_t = 20.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "X",
+        default_value_t = 20.0
+    )]
     pub speed: f64,
     /// Frame width in pixels.
-    #[arg(long, value_name = "PX", default_value_t = 640)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "PX",
+        default_value_t = 640
+    )]
     pub width: u32,
     /// Frame height in pixels (header and θ_S timeline included).
-    #[arg(long, value_name = "PX", default_value_t = 520)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "PX",
+        default_value_t = 520
+    )]
     pub height: u32,
 }
 

@@ -32,6 +32,11 @@ impl Progress {
         eprintln!();
     }
 
+    /// Ends the line where the bar stands (the work stopped early, e.g. on an error).
+    pub fn abandon(&mut self) {
+        eprintln!();
+    }
+
     fn draw(&mut self, line: &str) {
         let len = line.chars().count();
         let pad = self.last_len.saturating_sub(len);

@@ -423,7 +423,8 @@ fn bad_directories_and_rows_are_invalid_input_and_write_nothing() {
     assert_invalid(&scratch, "sim", "--speed");
 
     std::fs::write(&csv, &text).unwrap();
-    for (flag, value) in [("--fps", "0"), ("--speed", "1e-9")] {
+    std::fs::write(scratch.path().join("afile"), "x").unwrap();
+    for (flag, value) in [("--fps", "0"), ("--speed", "1e-9"), ("--out", "afile")] {
         let out = run_in(scratch.path(), &["animate", "sim", flag, value]);
         assert_exit(&out, 2);
         assert!(stderr(&out).contains(flag), "{}", stderr(&out));

@@ -87,4 +87,14 @@ fn unknown_ids_and_keys_are_invalid_input() {
     );
     assert_exit(&out, 2);
     assert!(stderr(&out).contains("bogus.key"), "{}", stderr(&out));
+    // A whole swept entry would replace every row's (labelled O1 but planned as O3).
+    for (spec, flag) in [
+        ("object=O3", "--objects"),
+        (" tool = \"T2\"", "--tools"),
+        ("floor=S1", "--floors"),
+    ] {
+        let out = run_in(dir.path(), &["catalog", "--objects", "O1", "--set", spec]);
+        assert_exit(&out, 2);
+        assert!(stderr(&out).contains(flag), "{}", stderr(&out));
+    }
 }

@@ -109,6 +109,7 @@ fn table2_robustification_flags_are_checked_before_running() {
         (vec!["--d2-knock-n=0.001"], "--d2-knock-n"),
         (vec!["--d2-knock-n=1e308"], "--d2-knock-n"),
         (vec!["--d2-knock-n=nan"], "--d2-knock-n"),
+        (vec!["--workers", "0"], "--workers"),
         (vec!["--controllers", "closed-loop,closed-loop"], "twice"),
         // The flags change the closed-loop column only: without it they are refused.
         (
@@ -239,5 +240,18 @@ fn table2_plant_set_runs_a_plant_the_model_does_not_know() {
         assert_eq!(out.status.code(), Some(2), "{bad}: {}", stderr(&out));
         assert!(stderr(&out).contains("--plant-set"), "{}", stderr(&out));
         assert!(stderr(&out).contains(needle), "{}", stderr(&out));
+    }
+}
+
+/// A knock that would end after the run is refused before the sweep (it used to draw a full
+/// "calibrated" bar, then fail), and --at is named.
+#[test]
+fn calibrate_d2_refuses_a_knock_past_the_run() {
+    let scratch = Scratch::new("calibrate-late");
+    for at in ["1e308", "199.6", "-1"] {
+        let out = run_in(scratch.path(), &["experiment", "calibrate-d2", "--at", at]);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert!(stderr(&out).contains("--at"), "{}", stderr(&out));
+        assert!(!stderr(&out).contains("calibrated"), "{}", stderr(&out));
     }
 }

@@ -79,7 +79,46 @@ fn bad_disturbance_is_invalid_input() {
 fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
     let scratch = Scratch::new("simulate-robust-bad");
     for (args, needle) in [
-        (vec!["--mpc-friction-margin", "0.1"], "closed-loop"),
+        // The open loop has no closed-loop options: the error names the flag given.
+        (
+            vec!["--mpc-friction-margin", "0.1"],
+            "--mpc-friction-margin",
+        ),
+        (vec!["--slip-trigger-deg", "1"], "--slip-trigger-deg"),
+        // Ranges checked by the options' validation are led by the flag, not the field alone.
+        (
+            vec!["--controller", "closed-loop", "--slip-trigger-deg", "1e9"],
+            "--slip-trigger-deg: ",
+        ),
+        (
+            vec![
+                "--controller",
+                "closed-loop",
+                "--slip-trigger-encoder-mm",
+                "1e9",
+            ],
+            "--slip-trigger-encoder-mm: ",
+        ),
+        (
+            vec![
+                "--controller",
+                "closed-loop",
+                "--mpc-moment-max-nm",
+                "1e308",
+            ],
+            "--mpc-moment-max-nm: ",
+        ),
+        (
+            vec![
+                "--controller",
+                "closed-loop",
+                "--transient-gate-deg",
+                "1",
+                "--transient-window-s",
+                "1e308",
+            ],
+            "--transient-window-s: ",
+        ),
         (
             vec![
                 "--controller",
@@ -108,7 +147,7 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
             vec!["--controller", "closed-loop", "--estimator-rate-hz", "100"],
             "--estimator-rate-hz",
         ),
-        (vec!["--weight-estimate"], "closed-loop"),
+        (vec!["--weight-estimate"], "--weight-estimate"),
         (
             vec![
                 "--controller",
@@ -126,11 +165,14 @@ fn bad_robustification_flags_are_invalid_input_naming_the_flag() {
             vec!["--controller", "closed-loop", "--geometry-trust-mm", "4,10"],
             "geometry_trust.nominal_above_std_m",
         ),
-        (vec!["--contact-offset"], "closed-loop"),
+        (vec!["--contact-offset"], "--contact-offset"),
         (vec!["--plant-set", "object.mass_kg=-1"], "--plant-set"),
         (vec!["--plant-set", "object.mass_kg=-1"], "object.mass_kg"),
         (vec!["--plant-set", "object.nonsense=1"], "object.nonsense"),
         (vec!["--plant-set", "floor.mu=NaN"], "--plant-set"),
+        (vec!["--tactile-dropout", "1.5"], "--tactile-dropout"),
+        (vec!["--tactile-nan", "-0.1"], "--tactile-nan"),
+        (vec!["--duration", "0"], "--duration"),
     ] {
         let mut all = vec!["simulate", "--duration", "1"];
         all.extend(args.iter().copied());

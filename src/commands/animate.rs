@@ -23,6 +23,12 @@ pub fn run(args: &AnimateArgs) -> Result<ExitCode, CliError> {
         height: args.height,
     };
     let out = args.out.as_deref().unwrap_or(&args.dir);
+    if out.exists() && !out.is_dir() {
+        return Err(CliError::InvalidInput(format!(
+            "--out: output {} exists and is not a directory",
+            out.display()
+        )));
+    }
     let started = Instant::now();
     let files = render(&args.dir, out, &options)?;
     print_text(&summary(&files, started.elapsed()))?;

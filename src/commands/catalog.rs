@@ -34,6 +34,7 @@ pub fn run(args: &CatalogArgs) -> Result<ExitCode, CliError> {
     // Keys and syntax of --set are the user's input: reject them once, up front. Their values
     // are checked per combination (a range may hold for one object and not another).
     apply_overrides(&mut Scenario::p0(), &args.overrides.set)?;
+    refuse_swept_entries(&args.overrides.set)?;
     let mut out = OutputDir::create(&args.out)?;
     let path = journal_path(&args.out);
     let earlier = earlier_journal(&path, args.journal.resume)?;
@@ -157,6 +158,28 @@ fn sweep(
         journal.append(i, &plan_combination(combinations[i], overrides))?;
     }
     progress.finish("done");
+    Ok(())
+}
+
+/// `--set object=O3` (or tool=, floor=) would replace the swept entry in every row, which
+/// would still carry the swept id: the sweep's axes are chosen with --objects, --tools and
+/// --floors. Keys inside an entry (`object.mass_kg=…`) change every row's entry, as meant.
+fn refuse_swept_entries(overrides: &[String]) -> Result<(), CliError> {
+    for spec in overrides {
+        let key = spec.split('=').next().unwrap_or_default().trim();
+        if let Some(flag) = [
+            ("object", "--objects"),
+            ("tool", "--tools"),
+            ("floor", "--floors"),
+        ]
+        .iter()
+        .find_map(|&(axis, flag)| (key == axis).then_some(flag))
+        {
+            return Err(CliError::InvalidInput(format!(
+                "--set {spec}: the catalogue sweeps `{key}`; choose its entries with {flag}"
+            )));
+        }
+    }
     Ok(())
 }
 

@@ -4,7 +4,7 @@ use std::cell::RefCell;
 use std::fmt::Write;
 use std::process::ExitCode;
 
-use tool_manip::experiments::{calibrate_knock, KnockCalibration};
+use tool_manip::experiments::{calibrate_knock, KnockCalibration, KNOCK_DURATION_S};
 use tool_manip::planner::Plan;
 use tool_manip::planner::{self, PlannerOptions};
 use tool_manip::scenario::Scenario;
@@ -38,7 +38,11 @@ fn calibrated(scenario: &Scenario, plan: &Plan, time_s: f64) -> Result<KnockCali
             .show(k, &format!("calibrating Disturbance 2 at t = {time_s} s"));
     });
     if let Some(mut b) = bar.into_inner() {
-        b.finish("calibrated");
+        // A full bar only when the sweep found its knock.
+        match &result {
+            Ok(_) => b.finish("calibrated"),
+            Err(_) => b.abandon(),
+        }
     }
     Ok(result?)
 }
@@ -52,6 +56,15 @@ fn calibrate(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
         )));
     }
     let scenario = Scenario::p0();
+    // The 0.5 s knock must end inside the plan's run, which is checked before the sweep.
+    let duration_s = scenario.task.knots as f64 * scenario.task.knot_period_s;
+    if args.at + KNOCK_DURATION_S > duration_s {
+        return Err(CliError::InvalidInput(format!(
+            "--at {:?}: the {KNOCK_DURATION_S} s knock must end by the end of the run \
+             ({duration_s} s)",
+            args.at
+        )));
+    }
     let plan = planner::plan(&scenario, &PlannerOptions::default())?;
     let c = calibrated(&scenario, &plan, args.at)?;
     print_text(&calibration_markdown(&c))?;

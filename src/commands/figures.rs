@@ -55,7 +55,14 @@ pub fn run(args: &FiguresArgs) -> Result<ExitCode, CliError> {
         Some(_) => Journal::resume::<Vec<FigureRow>>(&path, &header)?,
         None => (Journal::create(&path, &header)?, BTreeMap::new()),
     };
-    run_journaled(&scenario, &plan, &config, args.workers, &journal, &done)?;
+    run_journaled(
+        &scenario,
+        &plan,
+        &config,
+        args.workers as usize,
+        &journal,
+        &done,
+    )?;
     journaled::stage_journal(&mut dir, &path)?;
     let c: JournalContents<Vec<FigureRow>> = read_journal(&path)?;
     let results =

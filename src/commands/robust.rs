@@ -3,8 +3,10 @@
 use tool_manip::experiments::{
     check_closed_loop, ControllerKind, CLOSED_LOOP_RATE_HZ, MAX_MPC_HORIZON_KNOTS,
 };
+use tool_manip::mpc::MpcError;
 use tool_manip::simulation::{
-    ClosedLoopOptions, GeometryTrust, SlipTrigger, TransientGate, MAX_COMMAND_DELAY_STEPS,
+    ClosedLoopError, ClosedLoopOptions, GeometryTrust, SlipTrigger, TransientGate, TrialError,
+    MAX_COMMAND_DELAY_STEPS,
 };
 
 use crate::cli::{Controller, RobustArgs};
@@ -21,30 +23,55 @@ pub fn kind(c: Controller) -> ControllerKind {
 
 /// Whether any robustification flag was given.
 pub fn any(a: &RobustArgs) -> bool {
-    a.mpc_rate_hz.is_some()
-        || a.estimator_rate_hz.is_some()
-        || a.mpc_horizon_knots.is_some()
-        || a.mpc_friction_margin.is_some()
-        || a.mpc_moment_max_nm.is_some()
-        || a.mpc_restoring_moment_max_nm.is_some()
-        || a.transient_gate_deg.is_some()
-        || a.transient_window_s.is_some()
-        || a.transient_settle_s.is_some()
-        || a.transient_no_replan
-        || a.transient_slow_scale.is_some()
-        || a.transient_slow_steps.is_some()
-        || a.transient_press_mm.is_some()
-        || a.slip_trigger_deg.is_some()
-        || a.slip_trigger_interval_s.is_some()
-        || a.slip_trigger_no_estimate
-        || a.slip_trigger_encoder_mm.is_some()
-        || a.slip_trigger_unload_mm.is_some()
-        || a.command_delay_steps.is_some()
-        || a.contact_offset
-        || a.weight_estimate
-        || a.no_weight_estimate
-        || a.estimator_tactile_window_s.is_some()
-        || a.geometry_trust_mm.is_some()
+    first_given(a).is_some()
+}
+
+/// The first robustification flag given, to name in an error.
+pub fn first_given(a: &RobustArgs) -> Option<&'static str> {
+    let given = [
+        ("--mpc-rate-hz", a.mpc_rate_hz.is_some()),
+        ("--estimator-rate-hz", a.estimator_rate_hz.is_some()),
+        ("--mpc-horizon-knots", a.mpc_horizon_knots.is_some()),
+        ("--mpc-friction-margin", a.mpc_friction_margin.is_some()),
+        ("--mpc-moment-max-nm", a.mpc_moment_max_nm.is_some()),
+        (
+            "--mpc-restoring-moment-max-nm",
+            a.mpc_restoring_moment_max_nm.is_some(),
+        ),
+        ("--transient-gate-deg", a.transient_gate_deg.is_some()),
+        ("--transient-window-s", a.transient_window_s.is_some()),
+        ("--transient-settle-s", a.transient_settle_s.is_some()),
+        ("--transient-no-replan", a.transient_no_replan),
+        ("--transient-slow-scale", a.transient_slow_scale.is_some()),
+        ("--transient-slow-steps", a.transient_slow_steps.is_some()),
+        ("--transient-press-mm", a.transient_press_mm.is_some()),
+        ("--slip-trigger-deg", a.slip_trigger_deg.is_some()),
+        (
+            "--slip-trigger-interval-s",
+            a.slip_trigger_interval_s.is_some(),
+        ),
+        ("--slip-trigger-no-estimate", a.slip_trigger_no_estimate),
+        (
+            "--slip-trigger-encoder-mm",
+            a.slip_trigger_encoder_mm.is_some(),
+        ),
+        (
+            "--slip-trigger-unload-mm",
+            a.slip_trigger_unload_mm.is_some(),
+        ),
+        ("--command-delay-steps", a.command_delay_steps.is_some()),
+        ("--contact-offset", a.contact_offset),
+        ("--weight-estimate", a.weight_estimate),
+        ("--no-weight-estimate", a.no_weight_estimate),
+        (
+            "--estimator-tactile-window-s",
+            a.estimator_tactile_window_s.is_some(),
+        ),
+        ("--geometry-trust-mm", a.geometry_trust_mm.is_some()),
+    ];
+    given
+        .into_iter()
+        .find_map(|(flag, given)| given.then_some(flag))
 }
 
 fn invalid(flag: &str, value: impl std::fmt::Debug, why: &str) -> CliError {
@@ -191,8 +218,48 @@ pub fn apply(base: ClosedLoopOptions, a: &RobustArgs) -> Result<ClosedLoopOption
     if let Some(spec) = &a.geometry_trust_mm {
         o.geometry_trust = geometry_trust(spec)?;
     }
-    check_closed_loop(&o).map_err(|e| CliError::InvalidInput(e.to_string()))?;
+    check_closed_loop(&o).map_err(|e| CliError::InvalidInput(naming_the_flag(&e)))?;
     Ok(o)
+}
+
+/// The flag behind each field the options' validation can name (the presets are valid, so a
+/// bad field came from its flag).
+const FLAG_OF_FIELD: [(&str, &str); 19] = [
+    ("period_s", "--mpc-rate-hz"),
+    ("horizon_knots", "--mpc-horizon-knots"),
+    ("friction_margin", "--mpc-friction-margin"),
+    ("moment_max_nm", "--mpc-moment-max-nm"),
+    ("restoring_moment_max_nm", "--mpc-restoring-moment-max-nm"),
+    ("estimator_period_s", "--estimator-rate-hz"),
+    ("estimator_tactile_window_s", "--estimator-tactile-window-s"),
+    ("command_delay_steps", "--command-delay-steps"),
+    ("transient_gate.threshold_rad", "--transient-gate-deg"),
+    ("transient_gate.window_s", "--transient-window-s"),
+    ("transient_gate.settle_s", "--transient-settle-s"),
+    ("transient_gate.slow_rate_scale", "--transient-slow-scale"),
+    ("transient_gate.press_m", "--transient-press-mm"),
+    ("slip_trigger.threshold_rad", "--slip-trigger-deg"),
+    ("slip_trigger.min_interval_s", "--slip-trigger-interval-s"),
+    ("slip_trigger.encoder_move_m", "--slip-trigger-encoder-mm"),
+    ("slip_trigger.unload_move_m", "--slip-trigger-unload-mm"),
+    ("geometry_trust.nominal_above_std_m", "--geometry-trust-mm"),
+    ("geometry_trust.estimate_below_std_m", "--geometry-trust-mm"),
+];
+
+/// The validation error, led by the flag that set the field (it names the field in the
+/// library's units: rad, m, s).
+fn naming_the_flag(e: &TrialError) -> String {
+    let field = match e {
+        TrialError::ClosedLoop(ClosedLoopError::Invalid { field, .. })
+        | TrialError::ClosedLoop(ClosedLoopError::Mpc(MpcError::Invalid { field, .. })) => {
+            Some(*field)
+        }
+        _ => None,
+    };
+    match field.and_then(|f| FLAG_OF_FIELD.iter().find(|(name, _)| *name == f)) {
+        Some((_, flag)) => format!("{flag}: {e}"),
+        None => e.to_string(),
+    }
 }
 
 /// `--geometry-trust-mm HI,LO` or `off` (the values are range-checked with the options).

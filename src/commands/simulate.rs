@@ -9,7 +9,7 @@ use tool_manip::plant::randomized;
 use tool_manip::report::animation::AnimationOptions;
 use tool_manip::report::{write_sim_files, OutputDir, SimFiles};
 use tool_manip::sensors::FaultConfig;
-use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialResult};
+use tool_manip::simulation::{parse_disturbance, TrialConfig, TrialError, TrialResult};
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
@@ -26,9 +26,12 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
             args.mpc_deadline_ms,
         )?),
         None if super::robust::any(&args.robust) || args.mpc_deadline_ms.is_some() => {
-            return Err(CliError::InvalidInput(
-                "the --mpc-*, --estimator-* and --transient-* flags need a closed-loop --controller".into(),
-            ))
+            let flag = super::robust::first_given(&args.robust).unwrap_or("--mpc-deadline-ms");
+            return Err(CliError::InvalidInput(format!(
+                "{flag} changes the closed loop: it needs --controller paper, closed-loop or \
+                 oracle, not {}",
+                kind.name()
+            )));
         }
         None => None,
     };
@@ -93,6 +96,16 @@ fn trial_config(
         nan_probability: args.tactile_nan,
         ..FaultConfig::default()
     };
+    for (flag, p) in [
+        ("--tactile-dropout", args.tactile_dropout),
+        ("--tactile-nan", args.tactile_nan),
+    ] {
+        if !(0.0..=1.0).contains(&p) {
+            return Err(CliError::InvalidInput(format!(
+                "{flag} {p}: must be a probability in [0, 1]"
+            )));
+        }
+    }
     config
         .tactile_faults
         .validate()
@@ -100,7 +113,12 @@ fn trial_config(
     config.duration_s = args.duration;
     // The plan will last knots × period; everything the run would trip over is checked now.
     let plan_duration_s = scenario.task.knots as f64 * scenario.task.knot_period_s;
-    config.check(plan_duration_s)?;
+    config.check(plan_duration_s).map_err(|e| match &e {
+        TrialError::Invalid {
+            what: "duration_s", ..
+        } => CliError::InvalidInput(format!("--duration: {e}")),
+        _ => e.into(),
+    })?;
     Ok(config)
 }
 

@@ -112,7 +112,7 @@ fn config(args: &Table2Args) -> Result<Table2Config, CliError> {
         trials: args.trials as usize,
         base_seed: args.seed,
         d2_knock_n: d2,
-        workers: args.workers.max(1),
+        workers: args.workers as usize,
         controllers,
         cells,
         plant_set: args.plant.plant_set.clone(),
@@ -286,10 +286,10 @@ fn table2_controllers(args: &Table2Args) -> Result<Vec<Table2Controller>, CliErr
             .collect()
     };
     let robust = kinds.contains(&ControllerKind::ClosedLoop);
-    if super::robust::any(&args.robust) && !robust {
-        return Err(CliError::InvalidInput(
-            "the closed loop's flags (--mpc-*, --transient-*, --slip-trigger-*, --command-delay-steps, --contact-offset, --weight-estimate) change the closed-loop column: add it to --controllers".into(),
-        ));
+    if let (Some(flag), false) = (super::robust::first_given(&args.robust), robust) {
+        return Err(CliError::InvalidInput(format!(
+            "{flag} changes the closed-loop column: add closed-loop to --controllers"
+        )));
     }
     let mut out = Vec::new();
     for kind in kinds {

@@ -34,8 +34,11 @@ pub struct KnockCalibration {
 }
 
 pub fn knock_spec(time_s: f64, knock_n: f64) -> String {
-    format!("knock:tool:t={time_s}:F={knock_n:.2}:T=0.5")
+    format!("knock:tool:t={time_s}:F={knock_n:.2}:T={KNOCK_DURATION_S}")
 }
+
+/// How long the Disturbance 2 knock lasts (s).
+pub const KNOCK_DURATION_S: f64 = 0.5;
 
 fn sweep_row(
     scenario: &Scenario,

@@ -11,6 +11,7 @@ mod trial;
 
 pub use calibration::{
     calibrate_knock, knock_spec, KnockCalibration, SweepRow, IRREVERSIBLE_SLIP_RAD,
+    KNOCK_DURATION_S,
 };
 pub use figures::{
     assemble_figures, figure4, figure5, run_figure_jobs, run_figure_trials, FigureRow,

@@ -111,10 +111,11 @@ impl MpcOptions {
             ));
         }
         if let Some(m) = self.moment_max_nm {
-            if !(m.is_finite() && m >= 0.0) {
+            // The limit of the scenario's grasp.moment_max_nm.
+            if !(m.is_finite() && (0.0..=10.0).contains(&m)) {
                 return Err(MpcError::invalid(
                     "moment_max_nm",
-                    format!("{m} must be finite and ≥ 0"),
+                    format!("{m} must be in [0, 10] N·m"),
                 ));
             }
         }

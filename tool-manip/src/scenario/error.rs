@@ -87,7 +87,17 @@ impl fmt::Display for ScenarioError {
             Self::BadOverride {
                 spec,
                 source: Some(e),
-            } => write!(f, "bad override `{spec}`: {}", e.message().trim_end()),
+            } => {
+                // toml's message can be empty (a missing value, a trailing comment).
+                let message = e.message().trim_end();
+                let reason = if message.is_empty() {
+                    "the value after `=` is not a TOML value (a number, a string in quotes, \
+                     [a, b] or true/false; no comments)"
+                } else {
+                    message
+                };
+                write!(f, "bad override `{spec}`: {reason}")
+            }
             Self::Invalid { field, reason } => write!(f, "invalid `{field}`: {reason}"),
         }
     }

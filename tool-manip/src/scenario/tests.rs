@@ -250,6 +250,15 @@ fn from_file_reports_path() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A value toml cannot read without a message of its own still gets a reason.
+#[test]
+fn an_override_without_a_value_says_what_a_value_is() {
+    for spec in ["floor.mu=", "floor.mu=0.9 # c"] {
+        let e = Scenario::p0().apply_override(spec).unwrap_err().to_string();
+        assert!(e.contains(spec) && e.contains("TOML value"), "{e}");
+    }
+}
+
 #[test]
 fn override_numbers_and_arrays() {
     let mut s = Scenario::p0();

@@ -182,12 +182,42 @@ fn check_ranges(s: &Scenario) -> Result<(), ScenarioError> {
         );
         return Err(ScenarioError::invalid("object.com_m", reason));
     }
+    check_tool_points(s)?;
     let goal = s.task.goal_theta_o_rad;
     if !(goal > 0.0 && goal <= FRAC_PI_2 + ANGLE_TOL_RAD) {
         let reason = format!(
             "must be in (0, π/2]: the single-pivot model cannot tip past the upright, got {goal}"
         );
         return Err(ScenarioError::invalid("task.goal_theta_o_rad", reason));
+    }
+    Ok(())
+}
+
+/// The grasp centre and the tool's COM lie on the stick: it runs from the tip face (y_T = 0)
+/// back along the grasp's direction for tool.length_m.
+fn check_tool_points(s: &Scenario) -> Result<(), ScenarioError> {
+    let t = &s.tool;
+    let [gx, gy] = t.grasp_m;
+    // Both finite here (check_finite ran first), so `>=` is the exact negation of `<`.
+    if gy >= 0.0 {
+        let reason = format!("must lie behind the tip face (y < 0 in Σ_T), got [{gx}, {gy}]");
+        return Err(ScenarioError::invalid("tool.grasp_m", reason));
+    }
+    let reach = gx.hypot(gy);
+    if reach > t.length_m {
+        let reason = format!(
+            "must reach the grasp, |tool.grasp_m| = {reach} m behind the tip, got {}",
+            t.length_m
+        );
+        return Err(ScenarioError::invalid("tool.length_m", reason));
+    }
+    let along = (t.com_m[0] * gx + t.com_m[1] * gy) / reach;
+    if !(0.0..=t.length_m).contains(&along) {
+        let reason = format!(
+            "must lie along the stick, 0 to tool.length_m = {} m behind the tip, got {along} m",
+            t.length_m
+        );
+        return Err(ScenarioError::invalid("tool.com_m", reason));
     }
     Ok(())
 }
@@ -337,6 +367,14 @@ mod tests {
             "tool.tip_width_m"
         );
         assert_eq!(failing_field(|s| s.tool.length_m = 0.0), "tool.length_m");
+        // The grasp (0.2 m behind the tip) beyond a 1 cm stick, a grasp in front of the tip
+        // face, a COM past the stick's end.
+        assert_eq!(failing_field(|s| s.tool.length_m = 0.01), "tool.length_m");
+        assert_eq!(
+            failing_field(|s| s.tool.grasp_m = [-1.0, 0.07]),
+            "tool.grasp_m"
+        );
+        assert_eq!(failing_field(|s| s.tool.com_m = [0.0, -0.35]), "tool.com_m");
         assert_eq!(
             failing_field(|s| s.tool.pad_length_m = -0.02),
             "tool.pad_length_m"

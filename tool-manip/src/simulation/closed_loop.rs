@@ -113,16 +113,17 @@ impl TransientGate {
                 format!("{} must be > 0", self.threshold_rad),
             );
         }
-        if !(self.window_s.is_finite() && self.window_s >= 0.1) {
+        // Past 10 s a window or settling time would hold the gate for most of a trial.
+        if !(self.window_s.is_finite() && (0.1..=10.0).contains(&self.window_s)) {
             return bad(
                 "transient_gate.window_s",
-                format!("{} must be ≥ 0.1 s", self.window_s),
+                format!("{} must be in [0.1, 10] s", self.window_s),
             );
         }
-        if !(self.settle_s.is_finite() && self.settle_s >= 0.0) {
+        if !(self.settle_s.is_finite() && (0.0..=10.0).contains(&self.settle_s)) {
             return bad(
                 "transient_gate.settle_s",
-                format!("{} must be ≥ 0", self.settle_s),
+                format!("{} must be in [0, 10] s", self.settle_s),
             );
         }
         let r = self.slow_rate_scale;

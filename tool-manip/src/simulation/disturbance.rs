@@ -106,7 +106,9 @@ pub fn parse(spec: &str, s: &Scenario) -> Result<Disturbance, DisturbanceError> 
             if let Some(junk) = parts.next() {
                 return Err(fail(&format!("unexpected `:{junk}` after the angle")));
             }
-            let theta = parse_angle(value).ok_or_else(|| fail("angle must end in deg or rad"))?;
+            let theta = parse_angle(value).ok_or_else(|| {
+                fail("angle must be a finite number followed by deg or rad, e.g. 10deg")
+            })?;
             if theta.to_degrees().abs() > MAX_SLIP_DEG {
                 return Err(fail(&format!(
                     "|angle| must be at most {MAX_SLIP_DEG}° (the grasp holds the tool), got {:?}°",
@@ -171,7 +173,12 @@ fn pulse(kind: &str, body: Body, fields: &[&str], s: &Scenario) -> Result<ForceP
             "F" => p.peak_n = num()?,
             "T" => p.duration_s = num()?,
             "dir" if kind == "push" => {
-                let a = num()?.to_radians();
+                let deg = num()?;
+                // Far beyond a turn, sin/cos of the degrees lose every digit.
+                if deg.abs() > 360.0 {
+                    return Err(format!("dir = {deg:?}°: must be in [-360, 360]"));
+                }
+                let a = deg.to_radians();
                 p.direction = [a.cos(), a.sin()];
             }
             "at" => p.point_body_m = point(value, body, s)?,
@@ -237,11 +244,15 @@ fn tool_axis(s: &Scenario) -> [f64; 2] {
     [x / n, y / n]
 }
 
+/// Where a knock acts when the spec has no `at`: this far behind the tip (m).
+const DEFAULT_KNOCK_AT_M: f64 = 0.05;
+
 fn default_point(body: Body, s: &Scenario) -> [f64; 2] {
     match body {
         Body::Tool => {
-            let a = tool_axis(s);
-            [0.05 * a[0], 0.05 * a[1]]
+            // 5 cm behind the tip, or the stick's end on a shorter tool.
+            let (a, d) = (tool_axis(s), DEFAULT_KNOCK_AT_M.min(s.tool.length_m));
+            [d * a[0], d * a[1]]
         }
         Body::Object => s.object.com_m,
     }
@@ -326,6 +337,8 @@ mod tests {
             "push:object:t=5:F=0",
             "push:object:t=5:F=1:T=1e-300",
             "push:object:t=5:F=1:t=6",
+            "push:object:t=1:F=1:dir=1e308",
+            "push:object:t=1:F=1:dir=-361",
         ] {
             assert!(parse(bad, &s).is_err(), "{bad}");
         }
