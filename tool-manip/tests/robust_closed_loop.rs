@@ -56,6 +56,14 @@ fn bad_mpc_margins_name_the_field() {
             },
             "moment_max_nm",
         ),
+        // The scenario's grasp.moment_max_nm stops at 10 N·m; so does the MPC's.
+        (
+            MpcOptions {
+                moment_max_nm: Some(1e308),
+                ..MpcOptions::default()
+            },
+            "moment_max_nm",
+        ),
     ] {
         let e = mpc_error(options);
         assert!(e.contains(field), "{field}: {e}");
@@ -98,7 +106,7 @@ fn mpc_margins_change_the_rows_only_when_asked() {
 #[test]
 fn bad_closed_loop_options_name_the_field() {
     let gate = TransientGate::default();
-    let cases: [(ClosedLoopOptions, &str); 6] = [
+    let cases: [(ClosedLoopOptions, &str); 8] = [
         (
             ClosedLoopOptions {
                 transient_gate: Some(TransientGate {
@@ -123,6 +131,27 @@ fn bad_closed_loop_options_name_the_field() {
             ClosedLoopOptions {
                 transient_gate: Some(TransientGate {
                     settle_s: -1.0,
+                    ..gate
+                }),
+                ..ClosedLoopOptions::default()
+            },
+            "settle_s",
+        ),
+        // A gate held for more than 10 s would hold for most of a trial.
+        (
+            ClosedLoopOptions {
+                transient_gate: Some(TransientGate {
+                    window_s: 1e308,
+                    ..gate
+                }),
+                ..ClosedLoopOptions::default()
+            },
+            "window_s",
+        ),
+        (
+            ClosedLoopOptions {
+                transient_gate: Some(TransientGate {
+                    settle_s: 1e308,
                     ..gate
                 }),
                 ..ClosedLoopOptions::default()
