@@ -282,6 +282,15 @@ fn geometry_trust(spec: &str) -> Result<Option<GeometryTrust>, CliError> {
     }))
 }
 
+/// A gripper move of `mm` millimetres as metres, 0 = off (the range is checked with the
+/// options).
+fn optional_move_m(flag: &str, mm: f64) -> Result<Option<f64>, CliError> {
+    if !(mm.is_finite() && mm >= 0.0) {
+        return Err(invalid(flag, mm, "must be finite and ≥ 0"));
+    }
+    Ok((mm > 0.0).then_some(mm * 1e-3))
+}
+
 /// The `--slip-trigger-*` flags (validated with the options; the library names the field).
 fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), CliError> {
     if let Some(deg) = a.slip_trigger_deg {
@@ -306,24 +315,10 @@ fn apply_slip_trigger(o: &mut ClosedLoopOptions, a: &RobustArgs) -> Result<(), C
                 t.refresh_estimate = false;
             }
             if let Some(mm) = a.slip_trigger_encoder_mm {
-                if !(mm.is_finite() && mm >= 0.0) {
-                    return Err(invalid(
-                        "--slip-trigger-encoder-mm",
-                        mm,
-                        "must be finite and ≥ 0",
-                    ));
-                }
-                t.encoder_move_m = (mm > 0.0).then_some(mm * 1e-3);
+                t.encoder_move_m = optional_move_m("--slip-trigger-encoder-mm", mm)?;
             }
             if let Some(mm) = a.slip_trigger_unload_mm {
-                if !(mm.is_finite() && mm >= 0.0) {
-                    return Err(invalid(
-                        "--slip-trigger-unload-mm",
-                        mm,
-                        "must be finite and ≥ 0",
-                    ));
-                }
-                t.unload_move_m = (mm > 0.0).then_some(mm * 1e-3);
+                t.unload_move_m = optional_move_m("--slip-trigger-unload-mm", mm)?;
             }
         }
         None if given => {
