@@ -214,14 +214,13 @@ fn last_p0_system_is_accepted_with_mumps_inertia() {
     assert_eq!(solver.factor(&d.values), Ok(d.mumps_negative));
     solve_dumped_rhs(&d, &mut solver);
     assert_eq!(solver.two_by_two_pivots(), 0);
-    // A fixed 1e-12 tolerance refuses it; a cancelled (not exactly zero)
-    // pivot is never turned into a 2×2 block, so it goes to MUMPS.
+    // A fixed 1e-12 tolerance refuses that pivot and others: each opens a
+    // 2×2 block with its constraint row, and the inertia is still MUMPS's.
     let mut strict = analyse(&fixture("p0-n160-iter00"));
     strict.set_pivot_tolerance(1e-12);
-    assert!(matches!(
-        strict.factor(&d.values),
-        Err(FactorError::UntrustedPivot { .. })
-    ));
+    assert_eq!(strict.factor(&d.values), Ok(d.mumps_negative));
+    assert!(strict.two_by_two_pivots() > 0);
+    solve_dumped_rhs(&d, &mut strict);
 }
 
 #[test]

@@ -111,8 +111,8 @@ pub struct KktStats {
     /// Native numeric factorisations and solves.
     pub factorizations: usize,
     pub solves: usize,
-    /// Factorisations handed to MUMPS: a pivot lost to cancellation (or a
-    /// value not finite), a solve whose refinement did not converge, or a
+    /// Factorisations handed to MUMPS: a zero or cancelled pivot that could
+    /// not open a trusted 2×2 block (or a value not finite), a solve whose refinement did not converge, or a
     /// pivot tolerance raised by Ipopt (its request for more accuracy).
     pub fallback_pivot: usize,
     pub fallback_refinement: usize,

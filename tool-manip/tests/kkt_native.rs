@@ -102,10 +102,9 @@ fn mpc_steps_same_objectives_on_both_solvers() {
         let kkt = &b.stats.as_ref().unwrap().kkt;
         assert_eq!(kkt.solver, KktSolver::Native);
         assert_eq!(kkt.inertia_mismatches, 0, "step {k}");
-        // Measured: the cold first step hands one factorisation (a pivot
-        // lost to cancellation) to MUMPS, the warm steps none.
-        let allowed = if b.warm_started { 0 } else { 1 };
-        assert!(kkt.fallbacks() <= allowed, "step {k}: {kkt:?}");
+        // The cold first step meets a pivot lost to cancellation; it takes
+        // a 2×2 block with its constraint row (it went to MUMPS before).
+        assert_eq!(kkt.fallbacks(), 0, "step {k}: {kkt:?}");
         reused += kkt.analyses_reused;
     }
     // The warm steps re-solve the same structure: its analysis is kept.

@@ -1,8 +1,9 @@
 //! Sparse LDLᵀ with 1×1 pivots in a fixed order (T. Davis's up-looking LDL),
 //! split into a symbolic phase (once per structure: ordering, elimination
 //! tree, column counts, every buffer) and numeric phases that allocate
-//! nothing. No pivoting: a pivot whose value is lost to cancellation makes
-//! the factorisation fail, and the caller falls back to MUMPS.
+//! nothing. No reordering: a pivot that is zero or lost to cancellation is
+//! paired with the next row into a 2×2 pivot when the structure allows it;
+//! otherwise the factorisation fails, and the caller falls back to MUMPS.
 
 use super::ordering::{kkt_order, Graph};
 
@@ -295,8 +296,9 @@ pub struct SolveReport {
 
 /// Why the 1×1-only loop stopped early.
 enum Stop {
-    /// Pivot k is exactly zero and may open a 2×2 block with k + 1 (its
-    /// row of L and d_k = 0 are stored); `magnitude` is its bracket.
+    /// Pivot k is zero or lost to cancellation and may open a 2×2 block
+    /// with k + 1 (its row of L and d_k are stored); `magnitude` is its
+    /// bracket.
     Block {
         k: usize,
         negative: usize,
@@ -345,8 +347,8 @@ impl Factor {
     }
 
     /// Factorises the matrix whose triplet values (in the analysed order)
-    /// are `values`: a loop for 1×1 pivots only, and on the first exactly
-    /// zero pivot that can open a 2×2 block, the 2×2-capable loop from
+    /// are `values`: a loop for 1×1 pivots only, and on the first untrusted
+    /// pivot that can open a 2×2 block, the 2×2-capable loop from
     /// there on (the rows before are the same in both).
     pub fn factor(&mut self, sym: &Symbolic, values: &[f64]) -> Result<(), FactorError> {
         debug_assert_eq!(values.len(), sym.slot.len());
@@ -704,19 +706,20 @@ fn trusted(pivot: f64, rel: f64, magnitude: f64) -> bool {
     pivot.abs() > rel * magnitude
 }
 
-/// A pivot that failed the test: an exactly zero one opens a 2×2 block
-/// with k + 1 if that is its etree parent and column k of L has column
-/// k + 1's pattern plus row k + 1 (a block's two columns share one pattern;
-/// the etree makes column k's a subset, so equal counts mean equal sets and
-/// the block creates no fill the analysis did not allocate). A pivot lost to
-/// cancellation is refused: taking those as blocks too changed Ipopt's path
-/// (catalogue iterations +6 %, +27 % with grasp.moment_max_nm=0.045).
+/// A pivot that failed the test (zero, or lost to cancellation: then its
+/// value is only known to ± its bound) opens a 2×2 block with k + 1 if that
+/// is its etree parent and column k of L has column k + 1's pattern plus row
+/// k + 1 (a block's two columns share one pattern; the etree makes column
+/// k's a subset, so equal counts mean equal sets and the block creates no
+/// fill the analysis did not allocate). The block must then pass its own
+/// determinant test, whose bound includes d_k's error; in the KKT matrices
+/// k + 1 is the constraint row matched to primal row k, so the block is
+/// [[≈0, J], [J, −δ_c]], determinant ≈ −J².
 #[cold]
 #[inline(never)]
 fn untrusted_or_block(sym: &Symbolic, k: usize, dk: f64, magnitude: f64, negative: usize) -> Stop {
     let lp = &sym.lp;
-    if dk == 0.0
-        && magnitude.is_finite()
+    if magnitude.is_finite()
         && k + 1 < sym.n
         && sym.parent[k] == k + 1
         && lp[k + 1] - lp[k] == lp[k + 2] - lp[k + 1] + 1

@@ -2,9 +2,9 @@
 //! order, behind the shim's `dmumps_c` interposition (see `shim/` and
 //! `docs/kkt-solver.md`). Ipopt keeps talking to "MUMPS"; the shim answers
 //! its analysis, factorisation and solve calls with this solver when it is
-//! selected, and hands a factorisation it does not trust (a pivot lost to
-//! cancellation, a solve whose refinement does not converge, a raised pivot
-//! tolerance) to the real MUMPS.
+//! selected, and hands a factorisation it does not trust (a zero or
+//! cancelled pivot that cannot open a 2×2 block, a solve whose refinement
+//! does not converge, a raised pivot tolerance) to the real MUMPS.
 
 pub mod dump;
 mod ffi;
@@ -117,6 +117,30 @@ mod tests {
         let mut s = KktSolver::analyse(2, &r, &c, &v).unwrap();
         assert_eq!(s.factor(&v), Ok(2));
         assert_eq!(s.two_by_two_pivots(), 0);
+    }
+
+    #[test]
+    fn cancelled_pivot_with_its_parent_becomes_a_2x2_pivot() {
+        // [[0.1, 0.3, 0], [0.3, 0.9, 1], [0, 1, 0]]: the second pivot
+        // 0.9 − 0.3·(0.3/0.1) is 0 in exact arithmetic and 1.1e-16 (rounding
+        // noise) in floating point; paired with row 3 it is the block
+        // [[≈0, 1], [1, 0]]. det A = −0.1 and trace 1: one negative eigenvalue.
+        let a: [&[f64]; 3] = [&[0.1, 0.3, 0.0], &[0.3, 0.9, 1.0], &[0.0, 1.0, 0.0]];
+        let (r, c, v) = triplets(&a);
+        let mut s = KktSolver::analyse(3, &r, &c, &v).unwrap();
+        // A fixed 1e-10 tolerance (the rounding bound also refuses it).
+        s.set_pivot_tolerance(1e-10);
+        assert_eq!(s.factor(&v), Ok(1));
+        assert_eq!(s.two_by_two_pivots(), 1);
+        let want = [1.0, 2.0, 3.0];
+        let mut x: Vec<f64> = a
+            .iter()
+            .map(|row| row.iter().zip(&want).map(|(p, q)| p * q).sum())
+            .collect();
+        assert!(s.solve(&mut x).converged);
+        for (got, want) in x.iter().zip(want) {
+            assert!((got - want).abs() < 1e-12, "{x:?}");
+        }
     }
 
     #[test]
