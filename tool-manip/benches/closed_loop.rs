@@ -30,6 +30,8 @@ fn quantile(v: &[f64], q: f64) -> f64 {
 struct Steps {
     iterations: Vec<f64>,
     ms: Vec<f64>,
+    /// KKT factorisations the native solver handed to MUMPS, per step.
+    kkt_fallbacks: Vec<usize>,
     stopped: usize,
     fallbacks: usize,
     successes: usize,
@@ -37,9 +39,34 @@ struct Steps {
 }
 
 impl Steps {
+    /// How many steps handed a factorisation to MUMPS, and the ms quantiles of the others:
+    /// with the native solver those steps cost MUMPS time (docs/kkt-solver.md).
+    fn kkt_fallback_line(&self) -> String {
+        let with: Vec<usize> = (0..self.ms.len())
+            .filter(|&i| self.kkt_fallbacks[i] > 0)
+            .collect();
+        let others: Vec<f64> = (0..self.ms.len())
+            .filter(|&i| self.kkt_fallbacks[i] == 0)
+            .map(|i| self.ms[i])
+            .collect();
+        let total: usize = self.kkt_fallbacks.iter().sum();
+        if others.is_empty() {
+            return format!("KKT fallbacks to MUMPS: {total} in {} steps", with.len());
+        }
+        format!(
+            "KKT fallbacks to MUMPS: {total} in {} of {} steps; the other steps ms p50 {:.1} \
+             p99 {:.1}",
+            with.len(),
+            self.ms.len(),
+            quantile(&others, 0.5),
+            quantile(&others, 0.99)
+        )
+    }
+
     fn extend(&mut self, other: &Steps) {
         self.iterations.extend(&other.iterations);
         self.ms.extend(&other.ms);
+        self.kkt_fallbacks.extend(&other.kkt_fallbacks);
         self.stopped += other.stopped;
         self.fallbacks += other.fallbacks;
         self.successes += other.successes;
@@ -113,6 +140,7 @@ fn main() {
                 }
                 cell.iterations.push(r.ctrl_iterations.unwrap_or(0) as f64);
                 cell.ms.push(r.ctrl_solve_time_s.unwrap_or(0.0) * 1e3);
+                cell.kkt_fallbacks.push(r.ctrl_kkt_fallbacks);
                 cell.stopped += usize::from(r.ctrl_status == "iteration budget");
                 cell.fallbacks += usize::from(r.ctrl_fallback);
             }
@@ -123,6 +151,7 @@ fn main() {
         all.extend(&cell);
     }
     println!("{}", all.line("all"));
+    println!("{}", all.kkt_fallback_line());
     let q = |p: f64| quantile(&all.iterations, p);
     let m = |p: f64| quantile(&all.ms, p);
     println!(

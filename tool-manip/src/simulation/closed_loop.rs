@@ -873,6 +873,7 @@ impl Controller for ClosedLoopController {
                     solve_time_s: step.solve_time_s,
                     status: status_text(&step.status),
                     fallback: step.fallback,
+                    kkt_fallbacks: step.stats.as_ref().map_or(0, |s| s.kkt.fallbacks()),
                 });
                 let clamped = (scale < 1.0)
                     .then(|| step.knot.and_then(|z| self.clamp_rotation(&z, &m, scale)))

@@ -40,6 +40,9 @@ pub struct SolveRecord {
     pub status: String,
     /// The controller fell back (failed or late solve).
     pub fallback: bool,
+    /// KKT factorisations the native solver handed to MUMPS in the solve
+    /// (`ipopt::KktStats::fallbacks`).
+    pub kkt_fallbacks: usize,
 }
 
 pub trait Controller {

@@ -182,6 +182,8 @@ pub struct TrialRow {
     pub ctrl_solve_time_s: Option<f64>,
     pub ctrl_status: String,
     pub ctrl_fallback: bool,
+    /// KKT factorisations of that solve handed to MUMPS (not in sim.csv).
+    pub ctrl_kkt_fallbacks: usize,
     /// Poses and world-frame forces for a replay (`report::animation`): gripper S (x, y),
     /// tool tip centre c (x, y, θ_T), corner A's height.
     pub gripper_m: [f64; 2],
@@ -624,6 +626,7 @@ fn record_solve(row: &mut TrialRow, solve: Option<SolveRecord>) {
         row.ctrl_solve_time_s = Some(s.solve_time_s);
         row.ctrl_status = s.status;
         row.ctrl_fallback = s.fallback;
+        row.ctrl_kkt_fallbacks = s.kkt_fallbacks;
     }
 }
 
@@ -664,6 +667,7 @@ fn row(
         ctrl_solve_time_s: None,
         ctrl_status: String::new(),
         ctrl_fallback: false,
+        ctrl_kkt_fallbacks: 0,
         gripper_m: [report.q[GRIPPER], report.q[GRIPPER + 1]],
         tool_pose: [report.q[TOOL], report.q[TOOL + 1], report.q[TOOL + 2]],
         pivot_y_m: report.pivot_a_m[1],
