@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use tool_manip::experiments::{run_closed_loop, run_controller};
 use tool_manip::planner::{self, PlannerOptions};
-use tool_manip::plant::randomized;
+use tool_manip::plant::{out_of_range_message, randomized};
 use tool_manip::report::animation::AnimationOptions;
 use tool_manip::report::{write_sim_files, OutputDir, SimFiles};
 use tool_manip::sensors::FaultConfig;
@@ -72,13 +72,11 @@ fn trial_config(
         let r = randomized(scenario, args.seed);
         config.plant = r.config(&config.plant);
         config.plant_scenario = r.scenario;
-        // ±10 % can take a value at the edge of its range out of it (floor.mu = 2 → 2.016).
         config.plant_scenario.validate().map_err(|e| {
             CliError::InvalidInput(format!(
-                "--randomize --seed {}: the randomised plant (μ_A, μ_B, m_O, m_T and the grip \
-                 force ±10 %) is out of range: {e}; keep the scenario's value 10 % inside its \
-                 range",
-                args.seed
+                "--randomize --seed {}: {}",
+                args.seed,
+                out_of_range_message(args.seed, &e)
             ))
         })?;
     }
@@ -96,20 +94,14 @@ fn trial_config(
         nan_probability: args.tactile_nan,
         ..FaultConfig::default()
     };
-    for (flag, p) in [
-        ("--tactile-dropout", args.tactile_dropout),
-        ("--tactile-nan", args.tactile_nan),
-    ] {
-        if !(0.0..=1.0).contains(&p) {
-            return Err(CliError::InvalidInput(format!(
-                "{flag} {p}: must be a probability in [0, 1]"
-            )));
-        }
-    }
-    config
-        .tactile_faults
-        .validate()
-        .map_err(|e| CliError::InvalidInput(e.to_string()))?;
+    config.tactile_faults.validate().map_err(|e| {
+        let flag = match e.field {
+            "faults.dropout_probability" => "--tactile-dropout: ",
+            "faults.nan_probability" => "--tactile-nan: ",
+            _ => "",
+        };
+        CliError::InvalidInput(format!("{flag}{e}"))
+    })?;
     config.duration_s = args.duration;
     // The plan will last knots × period; everything the run would trip over is checked now.
     let plan_duration_s = scenario.task.knots as f64 * scenario.task.knot_period_s;

@@ -212,12 +212,9 @@ impl fmt::Display for Table2Error {
             Self::UnknownCell(i) => write!(f, "row {i} does not exist (0..{})", CELL_NAMES.len()),
             Self::Disturbance(e) => write!(f, "{e}"),
             Self::PlantSet(e) => write!(f, "--plant-set: {e}"),
-            Self::Randomized { seed, error } => write!(
-                f,
-                "the plant randomised from seed {seed} (μ_A, μ_B, m_O, m_T and the grip force \
-                 ±10 %) is out of range: {error}; keep the scenario's value 10 % inside its \
-                 range"
-            ),
+            Self::Randomized { seed, error } => {
+                f.write_str(&crate::plant::out_of_range_message(*seed, error))
+            }
             Self::UnknownJob { job, total } => write!(
                 f,
                 "an outcome for job {job}, but the table has jobs 0..{total} only: a journal of \

@@ -59,5 +59,5 @@ pub use driver::{
 pub use error::PlantError;
 pub use failure::{Failure, FailureKind, FailureMonitor, FailureThresholds};
 pub use geometry::{Polygon, Vec2};
-pub use randomize::{randomized, Randomized};
+pub use randomize::{out_of_range_message, randomized, Randomized};
 pub use state::{Body, PlantState, GRIPPER, NQ, OBJECT, TOOL};

@@ -29,6 +29,15 @@ impl Randomized {
     }
 }
 
+/// Why the plant randomised from `seed` is refused: ±10 % took a value at the edge of its
+/// range (floor.mu = 2 → 2.016) out of it; `error` names the key.
+pub fn out_of_range_message(seed: u64, error: &dyn std::fmt::Display) -> String {
+    format!(
+        "the plant randomised from seed {seed} (μ_A, μ_B, m_O, m_T and the grip force ±10 %) \
+         is out of range: {error}; keep the scenario's value 10 % inside its range"
+    )
+}
+
 /// Scales μ_A, μ_B, m_O, m_T (and draws the F_N factor), in that fixed order, by factors
 /// uniform in [0.9, 1.1] from the project's generator seeded with `seed`.
 pub fn randomized(s: &Scenario, seed: u64) -> Randomized {

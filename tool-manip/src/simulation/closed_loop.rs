@@ -14,6 +14,7 @@ use crate::mechanics::{NV, TH_G, TH_T};
 use crate::mpc::{
     CommandGeometry, MpcController, MpcError, MpcMeasurement, MpcOptions, MpcStatus, ObjectEstimate,
 };
+use crate::planar;
 use crate::plant::{GripperCommand, PlantConfig};
 use crate::scenario::{ObjectSection, Scenario};
 
@@ -585,7 +586,7 @@ impl ClosedLoopController {
     /// still fire it after a large move (about 15 re-plans in an undisturbed trial, near
     /// the balance angle); waiting one more step for it to settle cost the knocks it is
     /// for (D2 150 s seeds 2-4 lost again: they need the re-plan 0.15 s after the knock).
-    fn held_encoder_move_m(&self, solved_at_s: f64) -> Option<[f64; 2]> {
+    fn held_encoder_move_m(&self, solved_at_s: f64) -> Option<planar::Vec2> {
         const COMMAND_TAKEN_S: f64 = 0.04;
         let (&(t0, x0, y0), &(_, x1, y1)) = (self.encoder.front()?, self.encoder.back()?);
         (t0 >= solved_at_s + COMMAND_TAKEN_S).then_some([x1 - x0, y1 - y0])
@@ -600,12 +601,13 @@ impl ClosedLoopController {
             return true;
         }
         let moved = self.held_encoder_move_m(solved_at);
-        let encoder_fired = moved.is_some_and(|[dx, dy]| {
+        let encoder_fired = moved.is_some_and(|d| {
             if self.past_balance {
-                t.encoder_fires(time_s, dx.hypot(dy), solved_at)
+                t.encoder_fires(time_s, planar::norm(d), solved_at)
             } else {
-                let (sin, cos) = self.solved_tool_angle_rad.sin_cos();
-                t.unload_fires(time_s, -sin * dx + cos * dy, solved_at)
+                // Along the tool's y_T, from the tip face into the box.
+                let y_t = planar::rotate(self.solved_tool_angle_rad, [0.0, 1.0]);
+                t.unload_fires(time_s, planar::dot(y_t, d), solved_at)
             }
         });
         if encoder_fired {
