@@ -241,6 +241,10 @@ pub enum Controller {
     /// noise, no estimator), re-planning the moment that state moves. Whether a trial is
     /// recoverable at all with this MPC.
     Oracle,
+    /// The oracle with the sensors' latency and noise: the true θ_O, pivot, size, contact
+    /// point and mass as old as the GelSlim's latency; θ_S and θ_G as sensed. Whether a trial
+    /// is recoverable given a perfect estimator.
+    OracleSensed,
 }
 
 /// Closed-loop robustifications (MODEL.md §4 items 4 and 10), not in the paper. With

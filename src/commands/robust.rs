@@ -18,6 +18,7 @@ pub fn kind(c: Controller) -> ControllerKind {
         Controller::Paper => ControllerKind::Paper,
         Controller::ClosedLoop => ControllerKind::ClosedLoop,
         Controller::Oracle => ControllerKind::Oracle,
+        Controller::OracleSensed => ControllerKind::OracleSensed,
     }
 }
 

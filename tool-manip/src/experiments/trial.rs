@@ -8,7 +8,7 @@ use crate::planner::Plan;
 use crate::scenario::Scenario;
 use crate::simulation::{
     median_noise_factor, run_trial, tool_angle_std_rad, ClosedLoopController, ClosedLoopOptions,
-    OpenLoopController, TrialConfig, TrialError, TrialResult,
+    OpenLoopController, OracleFeed, TrialConfig, TrialError, TrialResult,
 };
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -20,8 +20,11 @@ pub enum ControllerKind {
     /// This project's closed loop ([`ClosedLoopOptions::recommended`]): the default.
     ClosedLoop,
     /// A diagnostic, not a controller: the closed loop fed the plant's true state, re-planning
-    /// on every change ([`ClosedLoopOptions::oracle`]). Whether a trial is recoverable at all.
+    /// on every change ([`OracleFeed::Instant`]). Whether a trial is recoverable at all.
     Oracle,
+    /// The oracle with the sensors' latency and noise ([`OracleFeed::SensorLimited`]): whether
+    /// a trial is recoverable by this MPC given a perfect estimator.
+    OracleSensed,
 }
 
 impl ControllerKind {
@@ -31,6 +34,7 @@ impl ControllerKind {
             ControllerKind::Paper => "paper",
             ControllerKind::ClosedLoop => "closed-loop",
             ControllerKind::Oracle => "oracle",
+            ControllerKind::OracleSensed => "oracle-sensed",
         }
     }
 
@@ -41,7 +45,11 @@ impl ControllerKind {
             ControllerKind::Paper => Some(ClosedLoopOptions::paper()),
             ControllerKind::ClosedLoop => Some(ClosedLoopOptions::recommended()),
             ControllerKind::Oracle => Some(ClosedLoopOptions {
-                oracle: true,
+                oracle: Some(OracleFeed::Instant),
+                ..ClosedLoopOptions::recommended()
+            }),
+            ControllerKind::OracleSensed => Some(ClosedLoopOptions {
+                oracle: Some(OracleFeed::SensorLimited),
                 ..ClosedLoopOptions::recommended()
             }),
         }
@@ -99,7 +107,11 @@ pub fn run_closed_loop(
     check_closed_loop(options)?;
     let mut c = c.clone();
     c.estimator_period_s = options.estimator_period_s;
-    c.oracle = options.oracle;
+    c.oracle = options.oracle.is_some();
+    c.oracle_truth_delay_s = match options.oracle {
+        Some(OracleFeed::SensorLimited) => c.tactile.latency_s,
+        Some(OracleFeed::Instant) | None => 0.0,
+    };
     c.estimator.estimate_contact_offset = options.contact_offset;
     c.tactile_window_s = options.estimator_tactile_window_s;
     if c.tactile_window_s > 0.0 {

@@ -160,7 +160,8 @@ pub struct ClosedLoopOptions {
     /// its period. What better sensing and a faster reaction could buy this MPC at most.
     /// (Interpolating the first interval as well was tried: with re-plans every 0.25 s it
     /// lets the feed-forward force run the box ahead of the plan and lose it.)
-    pub oracle: bool,
+    /// `None`: a real controller (the default).
+    pub oracle: Option<OracleFeed>,
     /// Re-plan at the next plant step when the GelSlim's θ_S moves away from the last
     /// solve's ([`SlipTrigger`]), besides the period.
     pub slip_trigger: Option<SlipTrigger>,
@@ -191,6 +192,22 @@ pub struct ClosedLoopOptions {
     pub geometry_trust: Option<GeometryTrust>,
 }
 
+/// What the oracle diagnostic ([`ClosedLoopOptions::oracle`]) is fed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OracleFeed {
+    /// The plant's true state at the sample: no latency, no noise. Whether a trial is
+    /// recoverable by this MPC in principle.
+    Instant,
+    /// What the robot cannot sense (θ_O, A, the box's size, where B touches the tip face,
+    /// the box's mass) true but as old as the GelSlim's latency (the newest plant step at
+    /// least `TactileConfig::latency_s` old, `TrialConfig::oracle_truth_delay_s`), and θ_S
+    /// and θ_G from the GelSlim and the encoders as the closed loop reads them (latency,
+    /// noise, quantisation, median window). Re-plans when that θ_O moves 0.1°, and on the
+    /// slip trigger. Whether a trial is recoverable with the sensors' latency and noise
+    /// given a perfect estimator.
+    SensorLimited,
+}
+
 /// The largest [`ClosedLoopOptions::estimator_tactile_window_s`]: one estimator period.
 pub const MAX_TACTILE_WINDOW_S: f64 = ESTIMATOR_PERIOD_S;
 
@@ -210,7 +227,7 @@ impl Default for ClosedLoopOptions {
             mpc: MpcOptions::default(),
             transient_gate: None,
             estimator_period_s: ESTIMATOR_PERIOD_S,
-            oracle: false,
+            oracle: None,
             slip_trigger: None,
             command_delay_steps: 0,
             contact_offset: false,
@@ -299,8 +316,16 @@ impl ClosedLoopOptions {
                 parts.push(format!("press {} mm while gated", g.press_m * 1e3));
             }
         }
-        if self.oracle {
-            parts.push("oracle: the true state, re-planned on every change".to_owned());
+        match self.oracle {
+            Some(OracleFeed::Instant) => {
+                parts.push("oracle: the true state, re-planned on every change".to_owned())
+            }
+            Some(OracleFeed::SensorLimited) => parts.push(
+                "oracle: the true state at the GelSlim's latency, θ_S and θ_G as sensed, \
+                 re-planned on every change"
+                    .to_owned(),
+            ),
+            None => {}
         }
         if let Some(t) = &self.slip_trigger {
             parts.push(t.describe());
@@ -442,9 +467,9 @@ pub struct ClosedLoopController {
     calls: u64,
     command_delay_steps: usize,
     last: Option<SolveRecord>,
-    /// The true state at the oracle's last solve.
+    /// The measurement of the oracle's last solve.
     oracle_last_solve: Option<MpcMeasurement>,
-    oracle_enabled: bool,
+    oracle: Option<OracleFeed>,
     trigger: Option<SlipTrigger>,
     /// The trigger has fired and the re-plan is still to be made.
     trigger_pending: bool,
@@ -533,7 +558,7 @@ impl ClosedLoopController {
             command_delay_steps: options.command_delay_steps,
             last: None,
             oracle_last_solve: None,
-            oracle_enabled: options.oracle,
+            oracle: options.oracle,
             trigger: options.slip_trigger,
             trigger_pending: false,
             last_solve: None,
@@ -705,12 +730,16 @@ impl ClosedLoopController {
     }
 
     fn measurement(&mut self, sensed: &Sensed<'_>) -> Option<MpcMeasurement> {
-        if self.oracle_enabled {
+        if let Some(feed) = self.oracle {
             let t = sensed.truth?;
+            let (theta_g_rad, theta_s_rad) = match feed {
+                OracleFeed::Instant => (t.theta_g_rad, t.theta_s_rad),
+                OracleFeed::SensorLimited => (sensed.encoder?.pose[2], self.theta_s_median_rad()),
+            };
             let m = MpcMeasurement::from_sensors(
                 t.theta_o_rad,
-                t.theta_g_rad,
-                t.theta_s_rad,
+                theta_g_rad,
+                theta_s_rad,
                 self.tool_gamma_rad,
                 t.size_m,
                 t.pivot_m,
@@ -817,13 +846,16 @@ impl ClosedLoopController {
         }
     }
 
-    /// Whether the true state has moved since the oracle's last solve.
+    /// Whether the oracle's state has moved since its last solve (θ_S only when it is the
+    /// true one: a sensed θ_S re-plans through the slip trigger).
     fn oracle_moved(&self, sensed: &Sensed<'_>) -> bool {
-        let (Some(last), Some(t)) = (self.oracle_last_solve, sensed.truth) else {
+        let (Some(feed), Some(last), Some(t)) = (self.oracle, self.oracle_last_solve, sensed.truth)
+        else {
             return false;
         };
-        (t.theta_o_rad - last.theta_o_rad).abs() > ORACLE_REPLAN_RAD
-            || (t.theta_s_rad - last.theta_s_rad).abs() > ORACLE_REPLAN_RAD
+        let theta_s_moved = feed == OracleFeed::Instant
+            && (t.theta_s_rad - last.theta_s_rad).abs() > ORACLE_REPLAN_RAD;
+        (t.theta_o_rad - last.theta_o_rad).abs() > ORACLE_REPLAN_RAD || theta_s_moved
     }
 }
 
@@ -846,7 +878,7 @@ impl Controller for ClosedLoopController {
         self.record_tactile(sensed.tactile);
         self.record_encoder(sensed.encoder);
         self.record_weight(sensed);
-        let moved = self.oracle_enabled && self.oracle_moved(sensed);
+        let moved = self.oracle_moved(sensed);
         let triggered = self.check_trigger(time_s);
         if self.due(time_s) || moved || triggered {
             if let Some(m) = self.measurement(sensed) {
@@ -881,7 +913,7 @@ impl Controller for ClosedLoopController {
                     .then(|| step.knot.and_then(|z| self.clamp_rotation(&z, &m, scale)))
                     .flatten();
                 self.apply(clamped.unwrap_or(step.command));
-                if self.oracle_enabled {
+                if self.oracle.is_some() {
                     self.oracle_last_solve = Some(m);
                     self.next_solve_s = time_s + self.period_s;
                 }

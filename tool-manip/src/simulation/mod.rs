@@ -12,7 +12,7 @@ mod weight_estimate;
 
 pub use crate::planner::Reference;
 pub use closed_loop::{
-    ClosedLoopController, ClosedLoopError, ClosedLoopOptions, TransientGate,
+    ClosedLoopController, ClosedLoopError, ClosedLoopOptions, OracleFeed, TransientGate,
     MAX_COMMAND_DELAY_STEPS, MAX_TACTILE_WINDOW_S, RECOMMENDED_TACTILE_WINDOW_S,
 };
 pub use controller::{Controller, Sensed, SolveRecord, Truth};
@@ -24,7 +24,8 @@ pub use geometry_trust::GeometryTrust;
 pub use open_loop::{knot_gripper_pose, OpenLoopController};
 pub use runner::{
     median_noise_factor, run_open_loop, run_trial, tool_angle_std_rad, TrialConfig, TrialError,
-    TrialResult, TrialRow, TrialSummary, ESTIMATOR_PERIOD_S, MAX_TRIAL_S, SUCCESS_TOLERANCE_RAD,
+    TrialResult, TrialRow, TrialSummary, ESTIMATOR_PERIOD_S, MAX_ORACLE_TRUTH_DELAY_S, MAX_TRIAL_S,
+    SUCCESS_TOLERANCE_RAD,
 };
 pub use slip_trigger::SlipTrigger;
 pub use weight_estimate::{WeightEstimator, WeightSample};

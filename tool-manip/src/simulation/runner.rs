@@ -3,6 +3,7 @@
 
 use ipopt::StopToken;
 use serde::Serialize;
+use std::collections::VecDeque;
 use std::fmt::Write as _;
 
 use crate::estimator::{Estimate, EstimatorConfig, Measurement, TactileEstimator, ToolKinematics};
@@ -59,7 +60,13 @@ pub struct TrialConfig {
     /// Hand the controller the plant's true state every step ([`Sensed::truth`]): the
     /// oracle diagnostic, never a real controller's input.
     pub oracle: bool,
+    /// The oracle's truth is the newest plant step's at least this old (s; 0 = the current
+    /// step's, at most [`MAX_ORACLE_TRUTH_DELAY_S`]); until a step is that old, the first.
+    pub oracle_truth_delay_s: f64,
 }
+
+/// The largest [`TrialConfig::oracle_truth_delay_s`].
+pub const MAX_ORACLE_TRUTH_DELAY_S: f64 = 1.0;
 
 impl TrialConfig {
     pub fn new(scenario: &Scenario) -> Self {
@@ -83,6 +90,7 @@ impl TrialConfig {
             estimator_period_s: ESTIMATOR_PERIOD_S,
             stop: None,
             oracle: false,
+            oracle_truth_delay_s: 0.0,
             tactile_window_s: 0.0,
         }
     }
@@ -120,6 +128,13 @@ impl TrialConfig {
             return Err(invalid(
                 "post_failure_s",
                 format!("{} s: must be in [0, {MAX_TRIAL_S}] s", self.post_failure_s),
+            ));
+        }
+        let delay = self.oracle_truth_delay_s;
+        if !(0.0..=MAX_ORACLE_TRUTH_DELAY_S).contains(&delay) {
+            return Err(invalid(
+                "oracle_truth_delay_s",
+                format!("{delay:?} s: must be in [0, {MAX_ORACLE_TRUTH_DELAY_S}] s"),
             ));
         }
         for d in &self.disturbances {
@@ -508,6 +523,7 @@ pub fn run_trial<'a>(
         plant.state().q[OBJECT + 2],
     );
     let mut monitor = FailureMonitor::new(plant.pivot_a_m());
+    let mut truths = DelayedTruth::default();
     let steps = (duration / c.plant.step_s).round() as usize;
     let goal = nominal.task.goal_theta_o_rad;
     let mut rows = Vec::with_capacity(steps);
@@ -525,9 +541,10 @@ pub fn run_trial<'a>(
             .pulses()
             .filter_map(|p| p.external_force(t, theta_t))
             .collect();
-        let truth = c
-            .oracle
-            .then(|| truth(plant.state(), plant.pivot_a_m(), &c.plant_scenario));
+        let truth = c.oracle.then(|| {
+            let now = truth(plant.state(), plant.pivot_a_m(), &c.plant_scenario);
+            truths.observe(t, now, c.oracle_truth_delay_s)
+        });
         let readings = Sensed {
             estimate: None,
             encoder: perception.last_encoder,
@@ -683,6 +700,25 @@ fn row(
         est_size_m: estimate.map_or([f64::NAN; 2], |e| e.size_m),
         tool_contact: tool_contact_features(report),
         b_tip_offset_m: b_tip_offset_m(&report.q, plant_scenario),
+    }
+}
+
+/// The plant's true states by step time, for an oracle that sees them late.
+#[derive(Default)]
+struct DelayedTruth {
+    steps: VecDeque<(f64, Truth)>,
+}
+
+impl DelayedTruth {
+    /// Records the truth of the step at `time_s` and returns the newest one at least
+    /// `delay_s` old (the first if none is that old); drops the older ones.
+    fn observe(&mut self, time_s: f64, truth: Truth, delay_s: f64) -> Truth {
+        self.steps.push_back((time_s, truth));
+        let seen_s = time_s - delay_s + 1e-9;
+        while self.steps.get(1).is_some_and(|&(t, _)| t <= seen_s) {
+            self.steps.pop_front();
+        }
+        self.steps.front().map_or(truth, |&(_, t)| t)
     }
 }
 
