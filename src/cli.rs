@@ -238,12 +238,13 @@ pub enum Controller {
     /// and --geometry-trust-mm flags change it further.
     ClosedLoop,
     /// A diagnostic, not a controller: `closed-loop` fed the plant's true state (no sensor
-    /// noise, no estimator), re-planning the moment that state moves. Whether a trial is
-    /// recoverable at all with this MPC.
+    /// noise, no estimator), re-planning the moment that state moves: what perfect, instant
+    /// sensing buys this MPC.
     Oracle,
     /// The oracle with the sensors' latency and noise: the true θ_O, pivot, size, contact
-    /// point and mass as old as the GelSlim's latency; θ_S and θ_G as sensed. Whether a trial
-    /// is recoverable given a perfect estimator.
+    /// point and mass of the newest plant step at least the GelSlim's latency old (the
+    /// previous one); θ_S and θ_G as sensed. What a perfect estimator behind these sensors
+    /// buys this MPC.
     OracleSensed,
 }
 

@@ -28,8 +28,8 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         None if super::robust::any(&args.robust) || args.mpc_deadline_ms.is_some() => {
             let flag = super::robust::first_given(&args.robust).unwrap_or("--mpc-deadline-ms");
             return Err(CliError::InvalidInput(format!(
-                "{flag} changes the closed loop: it needs --controller paper, closed-loop or \
-                 oracle, not {}",
+                "{flag} changes the closed loop: it needs --controller paper, closed-loop, \
+                 oracle or oracle-sensed, not {}",
                 kind.name()
             )));
         }

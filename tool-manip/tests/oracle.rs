@@ -1,6 +1,7 @@
-//! The oracle diagnostics' feeds: the instant oracle sees the plant's state of the step it
-//! acts in; the sensor-limited one sees it one GelSlim latency late, and reads θ_S and θ_G
-//! from the sensors. Bad delays are refused with the field named.
+//! The oracle diagnostics' truth: the instant oracle sees the plant's state of the step it
+//! acts in, the sensor-limited one that of the newest step at least a GelSlim latency old.
+//! Bad delays are refused with the field named. (What each feeds the MPC: the unit tests of
+//! `simulation::closed_loop`.)
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -10,7 +11,7 @@ use tool_manip::planner::{plan, Plan, PlannerOptions};
 use tool_manip::plant::GripperCommand;
 use tool_manip::scenario::Scenario;
 use tool_manip::simulation::{
-    run_trial, Controller, OpenLoopController, Sensed, TrialConfig, TrialError,
+    run_trial, Controller, OpenLoopController, Sensed, TrialConfig, TrialError, TrialResult,
     MAX_ORACLE_TRUTH_DELAY_S,
 };
 
@@ -31,8 +32,7 @@ impl Controller for Recorder {
 /// θ_O handed to the controller at each step, and the plant's θ_O at the start of each step.
 fn truths_seen(s: &Scenario, p: &Plan, delay_s: f64) -> Result<(Vec<f64>, Vec<f64>), TrialError> {
     let mut c = TrialConfig::new(s);
-    c.oracle = true;
-    c.oracle_truth_delay_s = delay_s;
+    c.oracle_truth_delay_s = Some(delay_s);
     c.duration_s = Some(30.0);
     let seen = Rc::new(RefCell::new(Vec::new()));
     let record = Rc::clone(&seen);
@@ -42,9 +42,9 @@ fn truths_seen(s: &Scenario, p: &Plan, delay_s: f64) -> Result<(Vec<f64>, Vec<f6
             seen: record,
         }))
     })?;
-    // Row k holds the state at the end of step k, the start of step k + 1.
-    let first = seen.borrow()[0];
-    let starts = std::iter::once(first)
+    // Row k holds the state at the end of step k, the start of step k + 1; the box starts
+    // flat.
+    let starts = std::iter::once(0.0)
         .chain(result.rows.iter().map(|r| r.theta_o_rad))
         .take(result.rows.len())
         .collect();
@@ -74,7 +74,9 @@ fn the_sensor_limited_truth_is_one_plant_step_late_at_the_gelslim_latency() {
         "θ_O moves, so a lag would show"
     );
     let (two_steps, _) = truths_seen(&s, &p, 0.1).unwrap();
+    assert_eq!(two_steps[..2], [instant[0]; 2]);
     assert_eq!(two_steps[2..], instant[..instant.len() - 2]);
+    assert!(truths_seen(&s, &p, MAX_ORACLE_TRUTH_DELAY_S).is_ok());
 }
 
 #[test]
@@ -88,8 +90,8 @@ fn a_bad_oracle_delay_is_refused_naming_the_field() {
 }
 
 /// Table II's D2 knock at 40 s, seed 3 (the grasp slips about 6°, which the paper's loop
-/// loses): the instant oracle recovers it, and so does the oracle fed the sensors' readings
-/// late, which re-plans on its own delayed θ_O during the knock, not only every 0.5 s.
+/// loses): the oracle fed the sensors' readings and a late truth recovers it, re-planning on
+/// its delayed θ_O during the knock more often than `closed-loop`'s period and slip trigger.
 #[test]
 fn the_sensor_limited_oracle_recovers_a_d2_knock_and_replans_during_it() {
     let s = Scenario::p0();
@@ -97,16 +99,17 @@ fn the_sensor_limited_oracle_recovers_a_d2_knock_and_replans_during_it() {
     let c = d2_knock_trial(&s, 3, 40.0, -1.20).unwrap();
     let sensed = run_controller(&s, &p, &c, ControllerKind::OracleSensed).unwrap();
     assert!(sensed.summary.success, "{:?}", sensed.summary);
-    let solves = sensed
-        .rows
-        .iter()
-        .filter(|r| r.t_s > 40.0 && r.t_s <= 41.0 && r.ctrl_iterations.is_some())
-        .count();
-    assert!(solves > 2, "{solves} re-plans during the knock");
-    // Fed differently, the two oracles drive the gripper differently.
-    let instant = run_controller(&s, &p, &c, ControllerKind::Oracle).unwrap();
-    let gripper = |r: &tool_manip::simulation::TrialResult| {
-        r.rows.iter().map(|row| row.theta_g_rad).collect::<Vec<_>>()
+    let closed = run_controller(&s, &p, &c, ControllerKind::ClosedLoop).unwrap();
+    let solves = |r: &TrialResult| {
+        r.rows
+            .iter()
+            .filter(|r| r.t_s > 40.0 && r.t_s <= 41.0 && r.ctrl_iterations.is_some())
+            .count()
     };
-    assert_ne!(gripper(&instant), gripper(&sensed));
+    assert!(
+        solves(&sensed) > solves(&closed),
+        "{} vs {} re-plans during the knock",
+        solves(&sensed),
+        solves(&closed)
+    );
 }

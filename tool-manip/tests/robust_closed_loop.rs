@@ -257,7 +257,10 @@ fn oracle_recovers_a_d2_knock_that_slips_the_grasp() {
     let s = Scenario::p0();
     let p = plan(&s, &PlannerOptions::default()).unwrap();
     let c = tool_manip::experiments::d2_knock_trial(&s, 3, 40.0, -1.20).unwrap();
-    assert!(!c.oracle, "only the oracle's own runs see the truth");
+    assert!(
+        c.oracle_truth_delay_s.is_none(),
+        "only the oracle's own runs see the truth"
+    );
     let oracle = run_controller(&s, &p, &c, ControllerKind::Oracle).unwrap();
     assert!(oracle.summary.success, "{:?}", oracle.summary);
     let max_theta_s = max_in_grasp_rotation_rad(&oracle);

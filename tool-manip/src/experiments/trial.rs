@@ -20,10 +20,10 @@ pub enum ControllerKind {
     /// This project's closed loop ([`ClosedLoopOptions::recommended`]): the default.
     ClosedLoop,
     /// A diagnostic, not a controller: the closed loop fed the plant's true state, re-planning
-    /// on every change ([`OracleFeed::Instant`]). Whether a trial is recoverable at all.
+    /// on every change ([`OracleFeed::Instant`]): what perfect, instant sensing buys.
     Oracle,
-    /// The oracle with the sensors' latency and noise ([`OracleFeed::SensorLimited`]): whether
-    /// a trial is recoverable by this MPC given a perfect estimator.
+    /// The oracle with the sensors' latency and noise ([`OracleFeed::SensorLimited`]): what a
+    /// perfect estimator behind these sensors buys.
     OracleSensed,
 }
 
@@ -107,11 +107,9 @@ pub fn run_closed_loop(
     check_closed_loop(options)?;
     let mut c = c.clone();
     c.estimator_period_s = options.estimator_period_s;
-    c.oracle = options.oracle.is_some();
-    c.oracle_truth_delay_s = match options.oracle {
-        Some(OracleFeed::SensorLimited) => c.tactile.latency_s,
-        Some(OracleFeed::Instant) | None => 0.0,
-    };
+    c.oracle_truth_delay_s = options
+        .oracle
+        .map(|feed| feed.truth_delay_s(&c.tactile, &c.tactile_faults));
     c.estimator.estimate_contact_offset = options.contact_offset;
     c.tactile_window_s = options.estimator_tactile_window_s;
     if c.tactile_window_s > 0.0 {

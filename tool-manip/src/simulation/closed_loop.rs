@@ -25,7 +25,7 @@ use super::runner::ESTIMATOR_PERIOD_S;
 use super::slip_trigger::SlipTrigger;
 use super::weight_estimate::{WeightEstimator, WeightSample};
 use crate::planner::Reference;
-use crate::sensors::{EncoderSample, ReadingWindow, TactileSample};
+use crate::sensors::{EncoderSample, FaultConfig, ReadingWindow, TactileConfig, TactileSample};
 
 /// Why closed-loop options or a controller were refused; names the field.
 #[derive(Debug)]
@@ -157,7 +157,8 @@ pub struct ClosedLoopOptions {
     /// state ([`super::Sensed::truth`], the trial must set `TrialConfig::oracle`) instead
     /// of the estimate and the sensors, and re-plans at once (at the next plant step)
     /// whenever that state has moved 0.1° since the last solve (`ORACLE_REPLAN_RAD`), besides
-    /// its period. What better sensing and a faster reaction could buy this MPC at most.
+    /// its period. What better sensing and a faster reaction buy this MPC (not a bound:
+    /// docs/oracle-replay.md).
     /// (Interpolating the first interval as well was tried: with re-plans every 0.25 s it
     /// lets the feed-forward force run the box ahead of the plan and lose it.)
     /// `None`: a real controller (the default).
@@ -195,17 +196,26 @@ pub struct ClosedLoopOptions {
 /// What the oracle diagnostic ([`ClosedLoopOptions::oracle`]) is fed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OracleFeed {
-    /// The plant's true state at the sample: no latency, no noise. Whether a trial is
-    /// recoverable by this MPC in principle.
+    /// The plant's true state at the sample: what perfect, instant sensing buys this MPC.
     Instant,
     /// What the robot cannot sense (θ_O, A, the box's size, where B touches the tip face,
-    /// the box's mass) true but as old as the GelSlim's latency (the newest plant step at
-    /// least `TactileConfig::latency_s` old, `TrialConfig::oracle_truth_delay_s`), and θ_S
-    /// and θ_G from the GelSlim and the encoders as the closed loop reads them (latency,
-    /// noise, quantisation, median window). Re-plans when that θ_O moves 0.1°, and on the
-    /// slip trigger. Whether a trial is recoverable with the sensors' latency and noise
-    /// given a perfect estimator.
+    /// the box's mass) true but from the newest plant step at least the GelSlim's latency
+    /// old ([`Self::truth_delay_s`]; the previous step at 33 ms and 20 Hz), and θ_S and θ_G
+    /// as the closed loop's MPC reads them (the encoders; the median of the GelSlim's
+    /// readings since the last period or slip). Re-plans when that θ_O moves 0.1°, and on
+    /// the slip trigger: what a perfect estimator behind these sensors buys this MPC.
     SensorLimited,
+}
+
+impl OracleFeed {
+    /// How old the truth handed to the oracle is: the GelSlim's latency, faults included,
+    /// for [`Self::SensorLimited`] (`TrialConfig::oracle_truth_delay_s`).
+    pub fn truth_delay_s(self, tactile: &TactileConfig, faults: &FaultConfig) -> f64 {
+        match self {
+            Self::Instant => 0.0,
+            Self::SensorLimited => tactile.latency_s + faults.extra_delay_s,
+        }
+    }
 }
 
 /// The largest [`ClosedLoopOptions::estimator_tactile_window_s`]: one estimator period.
@@ -218,7 +228,8 @@ pub const RECOMMENDED_TACTILE_WINDOW_S: f64 = 0.25;
 /// The largest [`ClosedLoopOptions::command_delay_steps`]: half a second at the 20 Hz plant.
 pub const MAX_COMMAND_DELAY_STEPS: usize = 10;
 
-/// The oracle re-plans once θ_O or θ_S has moved this much since its last solve.
+/// The oracle re-plans once θ_O (or, fed the true one, θ_S) has moved this much since its
+/// last solve.
 pub const ORACLE_REPLAN_RAD: f64 = 0.1 * std::f64::consts::PI / 180.0;
 
 impl Default for ClosedLoopOptions {
@@ -938,3 +949,6 @@ impl Controller for ClosedLoopController {
         self.weight.as_ref().map(WeightEstimator::mass_ratio)
     }
 }
+
+#[cfg(test)]
+mod tests;

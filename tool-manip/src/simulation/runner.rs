@@ -57,12 +57,11 @@ pub struct TrialConfig {
     /// The estimator's θ_S: the median of the GelSlim readings of this window (s) before
     /// each sample; 0 = the newest reading (the paper). Set by the closed loop's options.
     pub tactile_window_s: f64,
-    /// Hand the controller the plant's true state every step ([`Sensed::truth`]): the
-    /// oracle diagnostic, never a real controller's input.
-    pub oracle: bool,
-    /// The oracle's truth is the newest plant step's at least this old (s; 0 = the current
-    /// step's, at most [`MAX_ORACLE_TRUTH_DELAY_S`]); until a step is that old, the first.
-    pub oracle_truth_delay_s: f64,
+    /// Hand the controller the plant's true state ([`Sensed::truth`]) of the newest plant
+    /// step at least this old (s; 0 = the step it acts in, at most
+    /// [`MAX_ORACLE_TRUTH_DELAY_S`]; the first until a step is that old): the oracle
+    /// diagnostic, never a real controller's input. `None` (every real controller): no truth.
+    pub oracle_truth_delay_s: Option<f64>,
 }
 
 /// The largest [`TrialConfig::oracle_truth_delay_s`].
@@ -89,8 +88,7 @@ impl TrialConfig {
             post_failure_s: 5.0,
             estimator_period_s: ESTIMATOR_PERIOD_S,
             stop: None,
-            oracle: false,
-            oracle_truth_delay_s: 0.0,
+            oracle_truth_delay_s: None,
             tactile_window_s: 0.0,
         }
     }
@@ -130,12 +128,16 @@ impl TrialConfig {
                 format!("{} s: must be in [0, {MAX_TRIAL_S}] s", self.post_failure_s),
             ));
         }
-        let delay = self.oracle_truth_delay_s;
-        if !(0.0..=MAX_ORACLE_TRUTH_DELAY_S).contains(&delay) {
-            return Err(invalid(
-                "oracle_truth_delay_s",
-                format!("{delay:?} s: must be in [0, {MAX_ORACLE_TRUTH_DELAY_S}] s"),
-            ));
+        if let Some(delay) = self.oracle_truth_delay_s {
+            if !(0.0..=MAX_ORACLE_TRUTH_DELAY_S).contains(&delay) {
+                return Err(invalid(
+                    "oracle_truth_delay_s",
+                    format!(
+                        "{delay:?} s: must be in [0, {MAX_ORACLE_TRUTH_DELAY_S}] s (oracle-sensed \
+                         sets it to tactile.latency_s plus the tactile fault delay)"
+                    ),
+                ));
+            }
         }
         for d in &self.disturbances {
             d.check_inside(duration)
@@ -541,9 +543,9 @@ pub fn run_trial<'a>(
             .pulses()
             .filter_map(|p| p.external_force(t, theta_t))
             .collect();
-        let truth = c.oracle.then(|| {
+        let truth = c.oracle_truth_delay_s.map(|delay_s| {
             let now = truth(plant.state(), plant.pivot_a_m(), &c.plant_scenario);
-            truths.observe(t, now, c.oracle_truth_delay_s)
+            truths.observe(t, now, delay_s)
         });
         let readings = Sensed {
             estimate: None,
