@@ -154,7 +154,7 @@ pub struct ClosedLoopOptions {
     /// the 2 Hz MPC rate. A faster MPC wants estimates as often as it re-plans.
     pub estimator_period_s: f64,
     /// The oracle diagnostic (never a real controller): the MPC is fed the plant's true
-    /// state ([`super::Sensed::truth`], the trial must set `TrialConfig::oracle`) instead
+    /// state ([`super::Sensed::truth`]; the trial sets `TrialConfig::oracle_truth_delay_s`) instead
     /// of the estimate and the sensors, and re-plans at once (at the next plant step)
     /// whenever that state has moved 0.1° since the last solve (`ORACLE_REPLAN_RAD`), besides
     /// its period. What better sensing and a faster reaction buy this MPC (not a bound:

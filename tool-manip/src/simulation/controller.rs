@@ -12,8 +12,9 @@ pub struct Sensed<'a> {
     pub estimate: Option<&'a Estimate>,
     pub encoder: Option<EncoderSample>,
     pub tactile: Option<TactileSample>,
-    /// The plant's true state, given only when [`crate::simulation::TrialConfig::oracle`]
-    /// is set (a diagnostic: what a controller could do with perfect, instant sensing).
+    /// The plant's true state, given only when
+    /// [`crate::simulation::TrialConfig::oracle_truth_delay_s`] is set (a diagnostic: what a
+    /// controller could do with perfect sensing, instant or late).
     pub truth: Option<Truth>,
 }
 

@@ -119,8 +119,8 @@ impl WeightEstimator {
     }
 
     /// m̂_O / m_O: the stuck-box integrator's (1 unless the box was stuck) before
-    /// [`MIN_SAMPLES`] lifted samples, then their median, within [1 / [`MAX_RATIO`],
-    /// [`MAX_RATIO`]].
+    /// `MIN_SAMPLES` lifted samples, then their median, within [1 / `MAX_RATIO`,
+    /// `MAX_RATIO`].
     pub fn mass_ratio(&self) -> f64 {
         if self.ratios.len() < MIN_SAMPLES {
             return self.floor_ratio;
